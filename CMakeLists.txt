@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.16)
+project(haf_grasp VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+# Read-only shared data beside the checkout (real clouds, meshes). Tests and benchmarks that
+# need it skip themselves when it is absent; nothing from it is ever copied into the project.
+get_filename_component(HAF_DEFAULT_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" ABSOLUTE)
+set(HAF_SHARED_DIR "${HAF_DEFAULT_SHARED_DIR}" CACHE PATH "Folder holding the shared data/ tree")
+
+find_package(catkin REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(PCL 1.10 REQUIRED COMPONENTS common io sample_consensus segmentation)
+find_package(Threads REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(PNG REQUIRED)
+find_path(LIBSVM_INCLUDE_DIR svm.h PATH_SUFFIXES libsvm REQUIRED)
+find_library(LIBSVM_LIBRARY NAMES svm REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES haf_grasp_core
+)
+
+# --- ROS-free libraries ------------------------------------------------------------------
+# haf_add_ros_free_library(<name> <sources...>): a library that may not use ROS. It links no
+# catkin library, and cmake/ros_free_guard.hpp is force-included so that any ROS identifier
+# (e.g. from an accidental #include <ros/ros.h>) is a compile error.
+function(haf_add_ros_free_library name)
+  add_library(${name} ${ARGN})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_compile_options(${name} PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/cmake/ros_free_guard.hpp)
+endfunction()
+
+include(cmake/haf_core.cmake)
+include(cmake/haf_sim.cmake OPTIONAL)
+include(cmake/haf_ros.cmake OPTIONAL)

@@ -1,0 +1,23 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>haf_grasp</name>
+  <version>0.1.0</version>
+  <description>
+    Grasp detection for unknown objects from point clouds with Height Accumulated Features
+    (HAF) and Symmetry HAF (Fischinger, Weiss, Vincze, IJRR 2015): a ROS-free core library,
+    command-line tools, simulation and training pipeline, and ROS 1 nodes.
+  </description>
+  <maintainer email="haf_grasp@example.org">haf_grasp developers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+
+  <depend>eigen</depend>
+  <depend>libpcl-all-dev</depend>
+  <depend>libsvm-dev</depend>
+  <depend>nlohmann-json-dev</depend>
+  <depend>libpng-dev</depend>
+
+  <test_depend>gtest</test_depend>
+  <test_depend>benchmark</test_depend>
+</package>
