@@ -1,0 +1,38 @@
+# Simulation: objects, Bullet scenes, virtual depth sensor, grasp judge, benchmark (ROS-free).
+find_package(Bullet REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+haf_add_ros_free_library(haf_grasp_sim
+  src/sim/error.cpp
+  src/sim/mesh.cpp
+  src/sim/object.cpp
+  src/sim/procedural.cpp
+  src/sim/physics.cpp
+  src/sim/scene.cpp
+)
+target_include_directories(haf_grasp_sim SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
+target_compile_definitions(haf_grasp_sim PUBLIC ${BULLET_DEFINITIONS})
+target_link_libraries(haf_grasp_sim PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  ${BULLET_LIBRARIES} ${YAML_CPP_LIBRARIES} PNG::PNG Threads::Threads)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/cli/haf_sim_main.cpp)
+add_executable(haf_sim src/sim/cli/haf_sim_main.cpp)
+target_link_libraries(haf_sim PRIVATE haf_grasp_sim)
+target_compile_definitions(haf_sim PRIVATE HAF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+install(TARGETS haf_grasp_sim haf_sim
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+install(DIRECTORY config/grippers DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/config)
+
+if(CATKIN_ENABLE_TESTING)
+  foreach(t sim_mesh_test sim_scene_test sim_sensor_test sim_judge_test sim_bench_test)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/${t}.cpp)
+      catkin_add_gtest(${t} test/unit/${t}.cpp)
+      target_link_libraries(${t} haf_grasp_sim)
+      target_compile_definitions(${t} PRIVATE HAF_SHARED_DIR="${HAF_SHARED_DIR}"
+        HAF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    endif()
+  endforeach()
+endif()

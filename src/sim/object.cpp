@@ -1,0 +1,137 @@
+#include "haf_grasp/sim/object.hpp"
+
+#include "haf_grasp/sim/error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <dirent.h>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace haf_grasp {
+namespace sim {
+
+Eigen::Vector3d ObjectModel::halfExtents() const {
+  return 0.5 * (render_mesh.maxCorner() - render_mesh.minCorner());
+}
+
+ObjectModel makeMeshModel(const std::string& name, const std::string& source, TriangleMesh mesh, double mass) {
+  validateMesh(mesh, source);
+  if (!(mass > 0.0) || !std::isfinite(mass))
+    throw SimError(SimErrorCode::kMissingMass, "object '" + name + "' has no positive mass");
+  ObjectModel model;
+  model.name = name;
+  model.source = source;
+  model.mass = mass;
+  const Eigen::Vector3d centre = 0.5 * (mesh.minCorner() + mesh.maxCorner());
+  for (auto& v : mesh.vertices) v -= centre;
+  model.mesh_offset = -centre;
+  for (auto& part : connectedComponents(mesh)) {
+    TriangleMesh hull = convexHull(part);
+    if (hull.vertices.empty()) continue;  // a flat sheet or a stray edge adds no volume
+    model.convex_parts.push_back(hull.vertices);
+  }
+  if (model.convex_parts.empty())
+    throw SimError(SimErrorCode::kBadMesh, "mesh '" + source + "' is degenerate (no part spans a volume)");
+  model.render_mesh = std::move(mesh);
+  return model;
+}
+
+ObjectModel loadMeshModel(const std::string& path, double mass) {
+  std::string name = path.substr(path.find_last_of('/') + 1);
+  name = name.substr(0, name.find_last_of('.'));
+  return makeMeshModel(name, "mesh:" + path, loadMesh(path), mass);
+}
+
+std::vector<ObjectModel> loadObjectFolder(const std::string& dir) {
+  DIR* d = opendir(dir.c_str());
+  if (!d) throw SimError(SimErrorCode::kIo, "cannot open object folder '" + dir + "'");
+  std::vector<std::string> files;
+  while (dirent* e = readdir(d)) {
+    std::string f = e->d_name;
+    const auto dot = f.find_last_of('.');
+    if (dot == std::string::npos) continue;
+    std::string ext = f.substr(dot + 1);
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (ext == "stl" || ext == "obj") files.push_back(f);
+  }
+  closedir(d);
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw SimError(SimErrorCode::kNoObjects, "no .stl or .obj mesh in '" + dir + "'");
+
+  const std::string tsv = dir + "/masses.tsv";
+  std::ifstream in(tsv);
+  if (!in) throw SimError(SimErrorCode::kIo, "cannot read '" + tsv + "'");
+  std::map<std::string, double> masses;
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string name, mass_text;
+    std::getline(ls, name, '\t');
+    std::getline(ls, mass_text);
+    if (line_no == 1 && name == "name") continue;  // header
+    char* end = nullptr;
+    const double mass = std::strtod(mass_text.c_str(), &end);
+    if (mass_text.empty() || end == mass_text.c_str())
+      throw SimError(SimErrorCode::kBadInput, tsv + ":" + std::to_string(line_no) + ": bad mass '" + mass_text + "'");
+    masses[name] = mass;
+  }
+
+  std::vector<ObjectModel> models;
+  for (const auto& f : files) {
+    const std::string name = f.substr(0, f.find_last_of('.'));
+    const auto it = masses.find(name);
+    if (it == masses.end() || !(it->second > 0.0))
+      throw SimError(SimErrorCode::kMissingMass, "object '" + name + "' (" + dir + "/" + f + ") has no positive mass in " + tsv);
+    models.push_back(loadMeshModel(dir + "/" + f, it->second));
+  }
+  return models;
+}
+
+ObjectModel modelFromSource(const std::string& source, const std::string& name, double mass) {
+  if (source.rfind("mesh:", 0) == 0) {
+    ObjectModel m = loadMeshModel(source.substr(5), mass);
+    m.name = name;
+    return m;
+  }
+  if (source.rfind("procedural:", 0) == 0) {
+    const std::string rest = source.substr(11);
+    const auto colon = rest.find(':');
+    if (colon == std::string::npos) throw SimError(SimErrorCode::kBadInput, "bad procedural source '" + source + "'");
+    ObjectModel m = makeProcedural(proceduralKindFromString(rest.substr(0, colon)),
+                                   std::stoull(rest.substr(colon + 1)));
+    m.name = name;
+    if (mass > 0.0) m.mass = mass;
+    return m;
+  }
+  throw SimError(SimErrorCode::kBadInput, "unknown object source '" + source + "'");
+}
+
+std::uint64_t Rng::next() {
+  std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+double Rng::uniform(double lo, double hi) {
+  return lo + (hi - lo) * static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0);
+}
+
+int Rng::uniformInt(int lo, int hi) {
+  return lo + static_cast<int>(next() % static_cast<std::uint64_t>(hi - lo + 1));
+}
+
+double Rng::gaussian() {
+  const double u1 = 1.0 - uniform();  // (0, 1]
+  const double u2 = uniform();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+}  // namespace sim
+}  // namespace haf_grasp

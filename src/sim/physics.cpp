@@ -1,0 +1,120 @@
+#include "haf_grasp/sim/physics.hpp"
+
+#include <btBulletDynamicsCommon.h>
+
+namespace haf_grasp {
+namespace sim {
+
+btTransform toBullet(const Eigen::Isometry3d& pose) {
+  const Eigen::Matrix3d r = pose.rotation();
+  const Eigen::Vector3d t = pose.translation();
+  btMatrix3x3 basis(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2));
+  return btTransform(basis, btVector3(t.x(), t.y(), t.z()));
+}
+
+Eigen::Isometry3d fromBullet(const btTransform& t) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  const btMatrix3x3& b = t.getBasis();
+  Eigen::Matrix3d r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r(i, j) = b[i][j];
+  // Re-orthonormalise: single-precision Bullet drifts slightly from a rotation.
+  pose.linear() = Eigen::Quaterniond(r).normalized().toRotationMatrix();
+  pose.translation() = Eigen::Vector3d(t.getOrigin().x(), t.getOrigin().y(), t.getOrigin().z());
+  return pose;
+}
+
+std::unique_ptr<btCollisionShape> makeObjectShape(const ObjectModel& model, double margin,
+                                                  std::vector<std::unique_ptr<btCollisionShape>>& children) {
+  auto compound = std::make_unique<btCompoundShape>(true, static_cast<int>(model.convex_parts.size()));
+  for (const auto& part : model.convex_parts) {
+    auto hull = std::make_unique<btConvexHullShape>();
+    for (const auto& v : part) hull->addPoint(btVector3(v.x(), v.y(), v.z()), false);
+    hull->recalcLocalAabb();
+    hull->setMargin(margin);
+    btTransform identity;
+    identity.setIdentity();
+    compound->addChildShape(identity, hull.get());
+    children.push_back(std::move(hull));
+  }
+  return compound;
+}
+
+PhysicsWorld::PhysicsWorld(const Scene& scene, const PhysicsParameters& params, bool dynamic_objects)
+    : params_(params) {
+  config_ = std::make_unique<btDefaultCollisionConfiguration>();
+  dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
+  broadphase_ = std::make_unique<btDbvtBroadphase>();
+  solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
+  world_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(), config_.get());
+  world_->setGravity(btVector3(0, 0, -params.gravity));
+  world_->getSolverInfo().m_numIterations = params.solver_iterations;
+  // Deterministic solver order (no random shuffling of constraints).
+  world_->getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
+
+  const double table_thickness = 0.05;
+  Eigen::Isometry3d table_pose = Eigen::Isometry3d::Identity();
+  table_pose.translation() = Eigen::Vector3d(0, 0, -table_thickness / 2);
+  btRigidBody* table = addBody(std::make_unique<btBoxShape>(btVector3(scene.table_half_size, scene.table_half_size,
+                                                                      table_thickness / 2)),
+                               0.0, table_pose);
+  table->setFriction(params.table_friction);
+  table->setRollingFriction(0.01);
+  table->setSpinningFriction(0.01);
+  for (const auto& obstacle : scene.obstacles) {
+    const auto& h = obstacle.half_extents;
+    btRigidBody* body = addBody(std::make_unique<btBoxShape>(btVector3(h.x(), h.y(), h.z())), 0.0, obstacle.pose);
+    body->setFriction(params.table_friction);
+  }
+  for (const auto& object : scene.objects) {
+    btRigidBody* body = addBody(makeObjectShape(*object.model, params.collision_margin, shapes_),
+                                dynamic_objects ? object.model->mass : 0.0, object.pose);
+    body->setFriction(params.object_friction);
+    body->setRollingFriction(0.01);
+    body->setSpinningFriction(0.01);
+    body->setDamping(0.05, 0.1);
+    objects_.push_back(body);
+  }
+}
+
+PhysicsWorld::~PhysicsWorld() {
+  for (int i = world_->getNumConstraints() - 1; i >= 0; --i) world_->removeConstraint(world_->getConstraint(i));
+  for (auto& body : bodies_) world_->removeRigidBody(body.get());
+}
+
+btRigidBody* PhysicsWorld::addBody(std::unique_ptr<btCollisionShape> shape, double mass, const Eigen::Isometry3d& pose) {
+  btVector3 inertia(0, 0, 0);
+  if (mass > 0.0) shape->calculateLocalInertia(mass, inertia);
+  btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, shape.get(), inertia);
+  info.m_startWorldTransform = toBullet(pose);
+  auto body = std::make_unique<btRigidBody>(info);
+  world_->addRigidBody(body.get());
+  btRigidBody* raw = body.get();
+  shapes_.push_back(std::move(shape));
+  bodies_.push_back(std::move(body));
+  return raw;
+}
+
+void PhysicsWorld::step(int steps) {
+  for (int i = 0; i < steps; ++i) world_->stepSimulation(params_.time_step, 0, params_.time_step);
+}
+
+bool PhysicsWorld::atRest(double linear_speed, double angular_speed) const {
+  for (const btRigidBody* body : objects_) {
+    if (!body->isActive()) continue;
+    if (body->getLinearVelocity().length() > linear_speed || body->getAngularVelocity().length() > angular_speed)
+      return false;
+  }
+  return true;
+}
+
+Eigen::Isometry3d PhysicsWorld::objectPose(std::size_t index) const {
+  return fromBullet(objects_[index]->getWorldTransform());
+}
+
+void PhysicsWorld::writePoses(Scene& scene) const {
+  for (std::size_t i = 0; i < objects_.size() && i < scene.objects.size(); ++i) scene.objects[i].pose = objectPose(i);
+}
+
+}  // namespace sim
+}  // namespace haf_grasp

@@ -1,0 +1,252 @@
+// Objects and scenes: mesh loading, object folders, procedural objects, seeded settling.
+#include "haf_grasp/sim/error.hpp"
+#include "haf_grasp/sim/scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sys/stat.h>
+
+using namespace haf_grasp::sim;
+
+namespace {
+
+std::string tempDir(const std::string& name) {
+  const std::string dir = std::string(::testing::TempDir()) + "/" + name;
+  ::mkdir(dir.c_str(), 0755);
+  return dir;
+}
+
+void writeText(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+const char* kAsciiTetra =
+    "solid t\n"
+    "facet normal 0 0 -1\n outer loop\n vertex 0 0 0\n vertex 0.05 0 0\n vertex 0 0.05 0\n endloop\nendfacet\n"
+    "facet normal 0 -1 0\n outer loop\n vertex 0 0 0\n vertex 0.05 0 0\n vertex 0 0 0.05\n endloop\nendfacet\n"
+    "facet normal -1 0 0\n outer loop\n vertex 0 0 0\n vertex 0 0.05 0\n vertex 0 0 0.05\n endloop\nendfacet\n"
+    "facet normal 1 1 1\n outer loop\n vertex 0.05 0 0\n vertex 0 0.05 0\n vertex 0 0 0.05\n endloop\nendfacet\n"
+    "endsolid t\n";
+
+std::string sharedYcb() { return std::string(HAF_SHARED_DIR) + "/data/objects/ycb"; }
+bool haveShared() {
+  struct stat st;
+  return ::stat((sharedYcb() + "/masses.tsv").c_str(), &st) == 0;
+}
+
+}  // namespace
+
+TEST(SimMesh, AsciiStlAndObjAgree) {
+  const std::string dir = tempDir("sim_mesh_formats");
+  writeText(dir + "/tetra.stl", kAsciiTetra);
+  writeText(dir + "/tetra.obj", "v 0 0 0\nv 0.05 0 0\nv 0 0.05 0\nv 0 0 0.05\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2/1 3/1 4/1\n");
+  const TriangleMesh a = loadMesh(dir + "/tetra.stl");
+  const TriangleMesh b = loadMesh(dir + "/tetra.obj");
+  EXPECT_EQ(a.vertices.size(), 4u);  // corners were welded
+  EXPECT_EQ(a.triangles.size(), 4u);
+  EXPECT_EQ(b.triangles.size(), 4u);
+  EXPECT_NEAR(convexVolume(convexHull(a.vertices)), 0.05 * 0.05 * 0.05 / 6, 1e-9);
+  EXPECT_NEAR(convexVolume(convexHull(b.vertices)), 0.05 * 0.05 * 0.05 / 6, 1e-9);
+}
+
+TEST(SimMesh, BinaryStlRoundTrip) {
+  const std::string path = tempDir("sim_mesh_bin") + "/tetra.stl";
+  // Header deliberately starts with "solid", as some exporters write it.
+  std::string data(80, ' ');
+  data.replace(0, 5, "solid");
+  const float tris[4][9] = {{0, 0, 0, .05f, 0, 0, 0, .05f, 0}, {0, 0, 0, .05f, 0, 0, 0, 0, .05f},
+                            {0, 0, 0, 0, .05f, 0, 0, 0, .05f}, {.05f, 0, 0, 0, .05f, 0, 0, 0, .05f}};
+  const std::uint32_t n = 4;
+  data.append(reinterpret_cast<const char*>(&n), 4);
+  for (const auto& t : tris) {
+    const float normal[3] = {0, 0, 0};
+    data.append(reinterpret_cast<const char*>(normal), 12);
+    data.append(reinterpret_cast<const char*>(t), 36);
+    data.append(2, '\0');
+  }
+  writeText(path, data);
+  const TriangleMesh m = loadMesh(path);
+  EXPECT_EQ(m.vertices.size(), 4u);
+  EXPECT_EQ(m.triangles.size(), 4u);
+  EXPECT_NEAR(m.maxCorner().z(), 0.05, 1e-7);
+}
+
+TEST(SimMesh, BadMeshesNameTheFile) {
+  const std::string dir = tempDir("sim_mesh_bad");
+  writeText(dir + "/flat.obj", "v 0 0 0\nv 0.05 0 0\nv 0 0.05 0\nf 1 2 3\n");
+  try {
+    loadMesh(dir + "/flat.obj");
+    FAIL() << "degenerate mesh accepted";
+  } catch (const SimError& e) {
+    EXPECT_EQ(e.code(), SimErrorCode::kBadMesh);
+    EXPECT_NE(std::string(e.what()).find("flat.obj"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("degenerate"), std::string::npos) << e.what();
+  }
+  writeText(dir + "/junk.stl", "hello");
+  try {
+    loadMesh(dir + "/junk.stl");
+    FAIL() << "junk accepted";
+  } catch (const SimError& e) {
+    EXPECT_EQ(e.code(), SimErrorCode::kBadMesh);
+    EXPECT_NE(std::string(e.what()).find("junk.stl"), std::string::npos) << e.what();
+  }
+  try {
+    loadMesh(dir + "/absent.stl");
+    FAIL() << "missing file accepted";
+  } catch (const SimError& e) {
+    EXPECT_EQ(e.code(), SimErrorCode::kIo);
+    EXPECT_NE(std::string(e.what()).find("absent.stl"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SimObjects, FolderNeedsEveryMass) {
+  const std::string dir = tempDir("sim_folder_mass");
+  writeText(dir + "/a.stl", kAsciiTetra);
+  writeText(dir + "/b.stl", kAsciiTetra);
+  writeText(dir + "/masses.tsv", "name\tmass_kg\na\t0.1\n");
+  try {
+    loadObjectFolder(dir);
+    FAIL() << "missing mass accepted";
+  } catch (const SimError& e) {
+    EXPECT_EQ(e.code(), SimErrorCode::kMissingMass);
+    EXPECT_NE(std::string(e.what()).find("'b'"), std::string::npos) << e.what();
+  }
+  writeText(dir + "/masses.tsv", "name\tmass_kg\na\t0.1\nb\t0.2\n");
+  const auto models = loadObjectFolder(dir);
+  ASSERT_EQ(models.size(), 2u);
+  EXPECT_EQ(models[1].name, "b");
+  EXPECT_DOUBLE_EQ(models[1].mass, 0.2);
+  // Recentred on the bounding box.
+  EXPECT_NEAR(models[0].render_mesh.minCorner().x(), -0.025, 1e-9);
+  EXPECT_NEAR(models[0].render_mesh.maxCorner().x(), 0.025, 1e-9);
+}
+
+TEST(SimObjects, SharedYcbLoads) {
+  if (!haveShared()) GTEST_SKIP() << "shared data absent: " << sharedYcb();
+  const auto models = loadObjectFolder(sharedYcb());
+  EXPECT_EQ(models.size(), 58u);
+  for (const auto& m : models) {
+    EXPECT_GT(m.mass, 0.0) << m.name;
+    EXPECT_FALSE(m.convex_parts.empty()) << m.name;
+    EXPECT_LT(m.halfExtents().maxCoeff(), 0.25) << m.name;
+  }
+}
+
+TEST(SimObjects, ProceduralIsSeededAndSolid) {
+  for (ProceduralKind kind : allProceduralKinds()) {
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+      const ObjectModel a = makeProcedural(kind, seed);
+      const ObjectModel b = makeProcedural(kind, seed);
+      ASSERT_EQ(a.render_mesh.vertices.size(), b.render_mesh.vertices.size()) << a.name;
+      for (std::size_t i = 0; i < a.render_mesh.vertices.size(); ++i)
+        ASSERT_EQ(a.render_mesh.vertices[i], b.render_mesh.vertices[i]) << a.name;
+      EXPECT_GT(a.mass, 0.0) << a.name;
+      EXPECT_FALSE(a.convex_parts.empty()) << a.name;
+      EXPECT_GT(a.halfExtents().minCoeff(), 0.001) << a.name;
+      EXPECT_LT(a.halfExtents().maxCoeff(), 0.16) << a.name;
+    }
+    EXPECT_NE(makeProcedural(kind, 1).render_mesh.vertices[0], makeProcedural(kind, 2).render_mesh.vertices[0]) << toString(kind);
+  }
+  // Concave kinds keep their concavity: a bowl is many parts, not one hull.
+  EXPECT_GT(makeProcedural(ProceduralKind::kBowl, 1).convex_parts.size(), 8u);
+  EXPECT_GT(makeProcedural(ProceduralKind::kTorus, 1).convex_parts.size(), 8u);
+}
+
+TEST(SimScene, SameSeedSameScene) {
+  SceneParameters p;
+  p.type = SceneType::kPile;
+  p.num_objects = 4;
+  const ObjectSet set = ObjectSet::fromSpec("procedural");
+  const Scene a = generateScene(set, p, 7);
+  const Scene b = generateScene(set, p, 7);
+  ASSERT_EQ(a.objects.size(), b.objects.size());
+  ASSERT_GE(a.objects.size(), 3u);
+  for (std::size_t i = 0; i < a.objects.size(); ++i) {
+    EXPECT_EQ(a.objects[i].model->source, b.objects[i].model->source);
+    EXPECT_TRUE(a.objects[i].pose.matrix() == b.objects[i].pose.matrix()) << i;
+  }
+  EXPECT_EQ(sceneToJson(a), sceneToJson(b));
+  const Scene c = generateScene(set, p, 8);
+  EXPECT_NE(sceneToJson(a), sceneToJson(c));
+}
+
+TEST(SimScene, EveryTypeSettlesOnTheTable) {
+  const ObjectSet set = ObjectSet::fromSpec("procedural");
+  for (SceneType type : {SceneType::kSingle, SceneType::kPile, SceneType::kPacked, SceneType::kBasket, SceneType::kStacked}) {
+    SceneParameters p;
+    p.type = type;
+    p.num_objects = 4;
+    const Scene s = generateScene(set, p, 3);
+    ASSERT_FALSE(s.objects.empty()) << toString(type);
+    for (const auto& o : s.objects) {
+      // Resting: the lowest vertex is on (or just above) the table, not inside it.
+      double zmin = 1e9;
+      for (const auto& v : o.model->render_mesh.vertices) zmin = std::min(zmin, (o.pose * v).z());
+      EXPECT_GT(zmin, -0.004) << toString(type) << " " << o.model->name;
+      EXPECT_LT(zmin, 0.25) << toString(type) << " " << o.model->name;
+    }
+    EXPECT_EQ(s.obstacles.empty(), type != SceneType::kBasket) << toString(type);
+    if (type == SceneType::kStacked) {
+      // The small object rests on the base box.
+      ASSERT_GE(s.objects.size(), 2u);
+      EXPECT_EQ(s.objects[0].model->name, "base_box");
+      EXPECT_GT(s.objects[1].pose.translation().z(), 2 * s.objects[0].model->halfExtents().z() - 0.01);
+    }
+  }
+}
+
+TEST(SimScene, JsonRoundTripKeepsPoses) {
+  SceneParameters p;
+  p.type = SceneType::kStacked;
+  p.num_objects = 3;
+  const Scene a = generateScene(ObjectSet::fromSpec("procedural"), p, 11);
+  const Scene b = sceneFromJson(sceneToJson(a));
+  ASSERT_EQ(a.objects.size(), b.objects.size());
+  for (std::size_t i = 0; i < a.objects.size(); ++i) {
+    EXPECT_TRUE(a.objects[i].pose.isApprox(b.objects[i].pose, 1e-12));
+    EXPECT_EQ(a.objects[i].model->render_mesh.vertices.size(), b.objects[i].model->render_mesh.vertices.size());
+    EXPECT_EQ(a.objects[i].model->render_mesh.vertices.front(), b.objects[i].model->render_mesh.vertices.front());
+  }
+}
+
+TEST(SimScene, ZeroObjectsIsAnError) {
+  SceneParameters p;
+  p.num_objects = 0;
+  try {
+    generateScene(ObjectSet::fromSpec("procedural"), p, 1);
+    FAIL();
+  } catch (const SimError& e) {
+    EXPECT_EQ(e.code(), SimErrorCode::kNoObjects);
+    EXPECT_NE(std::string(e.what()).find("at least one object"), std::string::npos);
+  }
+}
+
+TEST(SimScene, TooManyPackedObjectsFailsInsteadOfLooping) {
+  SceneParameters p;
+  p.type = SceneType::kPacked;
+  p.num_objects = 60;
+  try {
+    generateScene(ObjectSet::fromSpec("procedural:flat"), p, 1);
+    FAIL();
+  } catch (const SimError& e) {
+    EXPECT_EQ(e.code(), SimErrorCode::kUnsettleable);
+    EXPECT_NE(std::string(e.what()).find("cannot place"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SimScene, SharedYcbPileSettles) {
+  if (!haveShared()) GTEST_SKIP() << "shared data absent";
+  SceneParameters p;
+  p.type = SceneType::kPile;
+  p.num_objects = 5;
+  const Scene s = generateScene(ObjectSet::fromSpec(sharedYcb()), p, 5);
+  EXPECT_GE(s.objects.size(), 4u);
+}
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
