@@ -10,6 +10,8 @@ haf_add_ros_free_library(haf_grasp_sim
   src/sim/physics.cpp
   src/sim/scene.cpp
   src/sim/depth_sensor.cpp
+  src/sim/gripper.cpp
+  src/sim/grasp_judge.cpp
 )
 target_include_directories(haf_grasp_sim SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
 target_compile_definitions(haf_grasp_sim PUBLIC ${BULLET_DEFINITIONS})

@@ -59,17 +59,20 @@ PhysicsWorld::PhysicsWorld(const Scene& scene, const PhysicsParameters& params, 
                                                                       table_thickness / 2)),
                                0.0, table_pose);
   table->setFriction(params.table_friction);
+  table->setUserIndex(kBodyTable);
   table->setRollingFriction(0.01);
   table->setSpinningFriction(0.01);
   for (const auto& obstacle : scene.obstacles) {
     const auto& h = obstacle.half_extents;
     btRigidBody* body = addBody(std::make_unique<btBoxShape>(btVector3(h.x(), h.y(), h.z())), 0.0, obstacle.pose);
     body->setFriction(params.table_friction);
+    body->setUserIndex(kBodyObstacle);
   }
   for (const auto& object : scene.objects) {
     btRigidBody* body = addBody(makeObjectShape(*object.model, params.collision_margin, shapes_),
                                 dynamic_objects ? object.model->mass : 0.0, object.pose);
     body->setFriction(params.object_friction);
+    body->setUserIndex(object.id);
     body->setRollingFriction(0.01);
     body->setSpinningFriction(0.01);
     body->setDamping(0.05, 0.1);
@@ -93,6 +96,12 @@ btRigidBody* PhysicsWorld::addBody(std::unique_ptr<btCollisionShape> shape, doub
   shapes_.push_back(std::move(shape));
   bodies_.push_back(std::move(body));
   return raw;
+}
+
+btTypedConstraint* PhysicsWorld::addConstraint(std::unique_ptr<btTypedConstraint> constraint, bool disable_linked_collisions) {
+  world_->addConstraint(constraint.get(), disable_linked_collisions);
+  constraints_.push_back(std::move(constraint));
+  return constraints_.back().get();
 }
 
 void PhysicsWorld::step(int steps) {

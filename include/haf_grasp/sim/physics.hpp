@@ -16,9 +16,15 @@ class btDiscreteDynamicsWorld;
 class btRigidBody;
 class btSequentialImpulseConstraintSolver;
 class btTransform;
+class btTypedConstraint;
 
 namespace haf_grasp {
 namespace sim {
+
+/// btCollisionObject::getUserIndex() of the bodies: object id (>= 0), or one of these.
+constexpr int kBodyTable = -1;
+constexpr int kBodyObstacle = -2;
+constexpr int kBodyGripper = -10;
 
 struct PhysicsParameters {
   double time_step = 1.0 / 240.0;  ///< [s]
@@ -49,6 +55,8 @@ class PhysicsWorld {
   std::size_t objectCount() const { return objects_.size(); }
   /// Adds a body whose shape this world keeps alive. mass 0 = static or kinematic.
   btRigidBody* addBody(std::unique_ptr<btCollisionShape> shape, double mass, const Eigen::Isometry3d& pose);
+  /// Adds a constraint that this world keeps alive (and removes before its bodies).
+  btTypedConstraint* addConstraint(std::unique_ptr<btTypedConstraint> constraint, bool disable_linked_collisions);
   const PhysicsParameters& parameters() const { return params_; }
 
  private:
@@ -61,6 +69,7 @@ class PhysicsWorld {
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::unique_ptr<btRigidBody>> bodies_;
   std::vector<btRigidBody*> objects_;
+  std::vector<std::unique_ptr<btTypedConstraint>> constraints_;
 };
 
 /// Collision shape of a model: a compound of its convex parts with a small margin.

@@ -1,0 +1,69 @@
+// Physics grasp judge: executes a parallel-jaw grasp in Bullet and reports what happened.
+//
+// Protocol (IJRR 2015 sections 8.2/8.3): the open gripper starts pregrasp_distance back along
+// the approach vector and moves in. Any contact of the open gripper before its fingertips
+// reach the grasp centre => kApproachCollision. Otherwise it keeps moving until first
+// contact (or the full finger depth), backs off by the standoff, closes with the gripper's
+// force, lifts, holds, and checks which objects came up with it.
+#pragma once
+
+#include "haf_grasp/core/types.hpp"
+#include "haf_grasp/sim/gripper.hpp"
+#include "haf_grasp/sim/scene.hpp"
+
+#include <string>
+#include <vector>
+
+namespace haf_grasp {
+namespace sim {
+
+enum class GraspOutcome {
+  kSuccess,            ///< at least one object lifted and held
+  kApproachCollision,  ///< the open gripper hit something before reaching the grasp
+  kEmpty,              ///< the fingers closed on nothing
+  kSlipped,            ///< something was between the fingers but was lost during lift or hold
+};
+std::string toString(GraspOutcome outcome);
+
+struct JudgeParameters {
+  double pregrasp_distance = 0.07;   ///< [m] start this far back along the approach (the paper's pre-grasp)
+  double sweep_step = 0.002;         ///< [m] resolution of the approach sweep
+  double standoff = 0.003;           ///< [m] back-off after first contact
+  double penetration_tolerance = 0.0005;  ///< [m] shallower overlaps are not contacts
+  double max_close_time = 1.0;       ///< [s] closing stops earlier once the fingers stop moving
+  double lift_height = 0.15;         ///< [m]
+  double lift_speed = 0.15;          ///< [m/s]
+  double hold_time = 1.0;            ///< [s]
+  double held_height = 0.10;         ///< [m] an object this much higher than before is held
+  double time_step = 1.0 / 240.0;    ///< [s]
+};
+
+struct JudgeResult {
+  GraspOutcome outcome = GraspOutcome::kEmpty;
+  std::vector<int> held_ids;         ///< ids of the lifted objects (success only)
+  std::vector<int> touched_ids;      ///< objects touching a finger after closing
+  std::string collision_with;        ///< "table", "obstacle" or "object <id>" (approach collision only)
+  double insertion = 0.0;            ///< [m] how far past the grasp centre the fingertips went
+  double final_opening = 0.0;        ///< [m] pad distance after closing
+  int sim_steps = 0;                 ///< Bullet steps simulated
+};
+
+class GraspJudge {
+ public:
+  GraspJudge(GripperParameters gripper, JudgeParameters params = {});
+
+  /// Judges @p grasp (world frame: centre, approach, closing, opening_width; an opening_width
+  /// of 0 or above the maximum means fully open) on @p scene. Deterministic; the scene is
+  /// not modified. Thread-safe (each call builds its own Bullet world).
+  /// @throw SimError(kBadInput) if approach or closing is zero or they are parallel.
+  JudgeResult judge(const Scene& scene, const Grasp& grasp) const;
+
+  const GripperParameters& gripper() const { return gripper_; }
+
+ private:
+  GripperParameters gripper_;
+  JudgeParameters params_;
+};
+
+}  // namespace sim
+}  // namespace haf_grasp
