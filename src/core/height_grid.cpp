@@ -33,13 +33,13 @@ bool HeightGrid::addPoint(double x, double y, double z) {
   return true;
 }
 
-void HeightGrid::finalize() {
+void HeightGrid::finalize(float empty_height) {
   const float ninf = -std::numeric_limits<float>::infinity();
   occupied_ = 0;
   for (Eigen::Index i = 0; i < heights_.size(); ++i) {
     float& v = heights_.data()[i];
     if (v == ninf) {
-      v = params_.empty_height;
+      v = empty_height;
     } else {
       ++occupied_;
     }

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <limits>
 
 namespace haf_grasp {
 
@@ -31,7 +32,12 @@ class HeightGrid {
 
   /// Replaces the cells that received no point by params.empty_height. Call once after the
   /// last addPoint(); heights() before that holds -infinity in empty cells.
-  void finalize();
+  void finalize() { finalize(params_.empty_height); }
+  /// As finalize(), with an explicit value for the empty cells.
+  void finalize(float empty_height);
+
+  /// True where a cell received a point (call before finalize()).
+  bool occupied(int r, int c) const { return heights_(r, c) != -std::numeric_limits<float>::infinity(); }
 
   /// Number of cells that received at least one point (valid after finalize()).
   std::size_t occupiedCells() const { return occupied_; }

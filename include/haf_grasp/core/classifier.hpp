@@ -1,0 +1,100 @@
+// Grasp classifier interface and the libsvm back end (section 4.1).
+#pragma once
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+struct svm_model;
+
+namespace haf_grasp {
+
+using FeatureMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// Maps raw feature vectors to graspability decision values (> 0: graspable).
+class Classifier {
+ public:
+  virtual ~Classifier() = default;
+  /// Number of features each row must have.
+  virtual int featureCount() const = 0;
+  /// Decision value of every row of `raw` (unscaled features) into `out` (resized).
+  /// Must be thread safe: several search threads call it concurrently.
+  virtual void decide(const FeatureMatrix& raw, Eigen::VectorXd& out) const = 0;
+};
+
+/// Feature scaling with svm-scale's semantics and range-file format.
+class RangeScaler {
+ public:
+  RangeScaler() = default;
+  RangeScaler(double lower, double upper, std::vector<double> min, std::vector<double> max);
+
+  /// Reads an svm-scale range file ("x", "lower upper", then "index min max" lines; an optional
+  /// leading "y" section is skipped). Indices must be 1..n with no gaps; n = featureCount().
+  /// @throw std::runtime_error naming the file and the problem.
+  static RangeScaler load(const std::string& path);
+  /// Computes the range of each column of `data` (lower/upper = target interval).
+  static RangeScaler fit(const FeatureMatrix& data, double lower = -1.0, double upper = 1.0);
+  /// Writes a range file svm-scale -r can read. @throw std::runtime_error on I/O failure.
+  void save(const std::string& path) const;
+
+  int featureCount() const { return static_cast<int>(min_.size()); }
+  /// svm-scale's rule: min -> lower, max -> upper, else linear; min == max -> 0 (omitted).
+  double scale(int feature, double value) const;
+  /// Scales every row in place. @throw std::invalid_argument on a column-count mismatch.
+  void apply(FeatureMatrix& data) const;
+
+  double lower() const { return lower_; }
+  double upper() const { return upper_; }
+  const std::vector<double>& min() const { return min_; }
+  const std::vector<double>& max() const { return max_; }
+
+ private:
+  double lower_ = -1.0;
+  double upper_ = 1.0;
+  std::vector<double> min_, max_;
+};
+
+/// libsvm two-class model, evaluated in-process. Loads the model once; RBF models are
+/// evaluated in batches with Eigen (decision values equal svm_predict_values up to rounding),
+/// other kernels through libsvm per row.
+class SvmClassifier : public Classifier {
+ public:
+  /// @param expected_features the feature-file size the model must match.
+  /// @throw std::runtime_error naming the file and the problem (unreadable, truncated, NaN,
+  ///        not two-class, no label +1, feature count mismatch...).
+  SvmClassifier(const std::string& model_path, const std::string& range_path,
+                int expected_features);
+  ~SvmClassifier() override;
+  SvmClassifier(const SvmClassifier&) = delete;
+  SvmClassifier& operator=(const SvmClassifier&) = delete;
+
+  int featureCount() const override { return scaler_.featureCount(); }
+  void decide(const FeatureMatrix& raw, Eigen::VectorXd& out) const override;
+
+  /// libsvm's own per-row evaluation of already scaled rows (the reference for tests).
+  void decideWithLibsvm(const FeatureMatrix& scaled, Eigen::VectorXd& out) const;
+  const RangeScaler& scaler() const { return scaler_; }
+  int supportVectorCount() const { return static_cast<int>(sv_.rows()); }
+  bool isRbf() const { return rbf_; }
+
+ private:
+  svm_model* model_ = nullptr;
+  RangeScaler scaler_;
+  bool rbf_ = false;
+  double gamma_ = 0.0;
+  double rho_ = 0.0;
+  double sign_ = 1.0;      // +1 if libsvm's first label is the graspable class (+1)
+  FeatureMatrix sv_;       // support vectors, dense
+  Eigen::VectorXd coef_;   // their coefficients
+  Eigen::VectorXd sv_sq_;  // squared norms
+};
+
+/// Loads the three files of a model folder: features.txt, range.txt, model.svm.
+struct ModelFiles {
+  std::string features, range, model;
+  static ModelFiles inFolder(const std::string& dir);
+};
+
+}  // namespace haf_grasp

@@ -1,0 +1,146 @@
+// Grasp-space search (sections 4.3 and 6): for every (roll, tilt, opening width) the cloud is
+// transformed into the grasp frame, discretised into an accumulated height grid, every window
+// is classified, the indicators are weighted (section 4.2) and the best cells become grasps.
+#pragma once
+
+#include "haf_grasp/core/classifier.hpp"
+#include "haf_grasp/core/features.hpp"
+#include "haf_grasp/core/height_grid.hpp"
+#include "haf_grasp/core/table_frame.hpp"
+#include "haf_grasp/core/types.hpp"
+#include "haf_grasp/core/weighting.hpp"
+
+#include <Eigen/Geometry>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <atomic>
+#include <limits>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace haf_grasp {
+
+/// Bad input that makes detection impossible (as opposed to "no grasp found").
+class DetectionError : public std::runtime_error {
+ public:
+  enum class Code { kEmptyCloud, kNoFinitePoints, kNoPointsInSearchArea, kTableNotFound };
+  DetectionError(Code code, const std::string& what) : std::runtime_error(what), code_(code) {}
+  Code code() const { return code_; }
+
+ private:
+  Code code_;
+};
+
+struct DetectorParameters {
+  double cell_size = 0.01;           ///< [m] height-grid cell edge (the model's training scale)
+  std::vector<double> rolls;         ///< [rad] rolls to test; empty = 0..pi in 15 deg steps
+  std::vector<double> tilts{0.0};    ///< [rad] tilt of the approach from vertical (about the closing axis)
+  std::vector<double> width_fractions{1.0};  ///< pre-grasp opening fractions in (0, 1] (eq. 7)
+  bool search_center_set = false;    ///< false: centre of the automatic search area
+  Vec3 search_center = Vec3::Zero(); ///< [m] in the input frame (projected onto the table)
+  Eigen::Vector2d search_size{0.0, 0.0};  ///< [m] along table x/y; 0 = automatic extent
+  double max_auto_search_size = 0.60;     ///< [m] cap of each side of the automatic area
+  double max_time = std::numeric_limits<double>::infinity();  ///< [s] > 0; best-so-far after it
+  double quality_threshold = 0.0;    ///< stop once a grasp scores >= this (<= 0: off)
+  int top_k = 10;                    ///< grasps returned (>= 1)
+  int picks_per_hypothesis = 3;      ///< grasps taken from one (roll, tilt, width) grid
+  double suppression_radius = 0.03;  ///< [m] min distance of two picks in one grid
+  double min_center_height = 0.02;   ///< [m] windows whose centre is lower are not classified
+  double max_opening_width = 0.10;   ///< [m] fully open gripper the model was trained for
+  bool fit_table = false;            ///< estimate the table plane (input is a camera frame)
+  TableFitParameters table_fit;
+  WeightingKernel::Parameters weighting;
+  int threads = 0;                   ///< worker threads; 0 = hardware concurrency
+
+  /// `top` profile: 12 rolls, tilt 0, width 1.
+  static DetectorParameters top();
+  /// `full` profile: tilts {0, 20, 40} deg (24 rolls over 360 deg when tilted, 12 otherwise)
+  /// x widths {1, 1/2, 1/3}.
+  static DetectorParameters full();
+  /// @throw std::invalid_argument naming the bad field.
+  void validate() const;
+};
+
+/// One (roll, tilt, width) hypothesis of the search.
+struct Hypothesis {
+  double roll = 0.0, tilt = 0.0, width_fraction = 1.0;
+};
+
+/// Everything computed for one hypothesis (kept for pictures and diagnostics).
+struct HypothesisGrids {
+  Hypothesis hypothesis;
+  Eigen::Isometry3d table_from_grasp = Eigen::Isometry3d::Identity();  ///< grasp frame (unscaled)
+  double scale_x = 1.0;        ///< grid x = grasp-frame x * scale_x
+  double origin_x = 0.0, origin_y = 0.0, cell_size = 0.01;  ///< grid geometry (scaled frame)
+  double z_shift = 0.0;        ///< subtracted from grasp-frame z before features
+  GridMatrix heights;          ///< cells, rows x cols (after z_shift)
+  IndicatorGrid decision;      ///< SVM decision per window centre (corner grid, NaN = skipped)
+  IndicatorGrid evaluation;    ///< eq. 5 value per corner (rows+1 x cols+1)
+  std::vector<Grasp> picks;    ///< best first, in the TABLE frame
+  int windows_classified = 0;
+};
+
+enum class DetectionStatus {
+  kOk,                ///< full search done
+  kNoGrasp,           ///< full search done, nothing graspable
+  kTimeout,           ///< max_time reached: best so far returned
+  kThresholdReached,  ///< stopped early at quality_threshold
+};
+const char* toString(DetectionStatus s);
+
+struct DetectionResult {
+  std::vector<Grasp> grasps;  ///< best first, input frame
+  DetectionStatus status = DetectionStatus::kNoGrasp;
+  Eigen::Isometry3d table_from_input = Eigen::Isometry3d::Identity();
+  Eigen::Vector2d search_center{0, 0}, search_size{0, 0};  ///< [m] table frame
+  int hypotheses_total = 0, hypotheses_done = 0;
+  long windows_classified = 0;
+  std::map<std::string, double> timing_ms;  ///< wall "total", summed CPU per stage
+  Hypothesis best_hypothesis;
+};
+
+/// The HAF/SHAF grasp detector. Immutable after construction; detect() may be called from
+/// several threads.
+class GraspDetector {
+ public:
+  /// @throw std::invalid_argument if the classifier does not match the feature set or the
+  ///        parameters are invalid.
+  GraspDetector(FeatureSet features, std::shared_ptr<const Classifier> classifier,
+                DetectorParameters params);
+
+  /// Loads features.txt, range.txt and model.svm from `model_dir`.
+  /// @throw std::runtime_error naming the file and problem.
+  static GraspDetector fromModelDir(const std::string& model_dir, DetectorParameters params);
+
+  /// Full search. @throw DetectionError on unusable input (empty, all-NaN, nothing in the
+  /// search area, no table when fit_table is set).
+  /// @param cancel optional flag polled between hypotheses; when it becomes true the search
+  ///        stops and returns the best so far with status kTimeout.
+  DetectionResult detect(const pcl::PointCloud<pcl::PointXYZ>& cloud,
+                         const std::atomic<bool>* cancel = nullptr) const;
+
+  /// Recomputes the grids of one hypothesis on `cloud` (for pictures); same input rules.
+  HypothesisGrids evaluate(const pcl::PointCloud<pcl::PointXYZ>& cloud,
+                           const Hypothesis& hypothesis) const;
+
+  const DetectorParameters& parameters() const { return params_; }
+  const FeatureSet& features() const { return features_; }
+  std::vector<Hypothesis> hypotheses() const;
+
+ private:
+  struct Prepared;
+  Prepared prepare(const pcl::PointCloud<pcl::PointXYZ>& cloud) const;
+  HypothesisGrids run(const Prepared& prep, const Hypothesis& h,
+                      std::map<std::string, double>* cpu_ms) const;
+
+  FeatureSet features_;
+  std::shared_ptr<const Classifier> classifier_;
+  DetectorParameters params_;
+  WeightingKernel kernel_;
+};
+
+}  // namespace haf_grasp

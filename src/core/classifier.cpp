@@ -1,0 +1,266 @@
+#include "haf_grasp/core/classifier.hpp"
+
+#include <svm.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace haf_grasp {
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw std::runtime_error(path + ": " + what);
+}
+
+bool parseDouble(const std::string& s, double& v) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  v = std::strtod(s.c_str(), &end);
+  return end && *end == '\0' && std::isfinite(v);
+}
+
+// Checks a libsvm model file before libsvm's loader sees it: libsvm does not detect a
+// truncated support-vector section or NaN values, and would read past its buffers.
+void validateModelFile(const std::string& path, int expected_features) {
+  std::ifstream in(path);
+  if (!in) fail(path, "cannot open SVM model");
+  std::string line;
+  long total_sv = -1;
+  int nr_class = -1;
+  bool have_sv = false, have_rho = false, have_label = false;
+  std::string kernel;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string key;
+    if (!(ls >> key)) continue;
+    if (key == "SV") {
+      have_sv = true;
+      break;
+    }
+    std::string value;
+    std::vector<std::string> values;
+    while (ls >> value) values.push_back(value);
+    double v = 0.0;
+    if (key == "svm_type") {
+      if (values.size() != 1 || values[0] != "c_svc")
+        fail(path, "svm_type must be c_svc (a two-class classifier)");
+    } else if (key == "kernel_type") {
+      if (values.size() != 1) fail(path, "bad kernel_type line");
+      kernel = values[0];
+    } else if (key == "nr_class") {
+      if (values.size() != 1 || !parseDouble(values[0], v)) fail(path, "bad nr_class");
+      nr_class = static_cast<int>(v);
+    } else if (key == "total_sv") {
+      if (values.size() != 1 || !parseDouble(values[0], v) || v < 1) fail(path, "bad total_sv");
+      total_sv = static_cast<long>(v);
+    } else if (key == "rho" || key == "gamma" || key == "coef0" || key == "degree" ||
+               key == "probA" || key == "probB" || key == "label" || key == "nr_sv") {
+      if (values.empty()) fail(path, "'" + key + "' has no value");
+      for (const auto& s : values)
+        if (!parseDouble(s, v)) fail(path, "'" + key + "' has a non-numeric or NaN value");
+      if (key == "rho") have_rho = true;
+      if (key == "label") have_label = true;
+      if (key == "gamma" && !(v > 0.0)) fail(path, "gamma must be > 0");
+    } else {
+      fail(path, "unknown header line '" + key + "' (not a libsvm model?)");
+    }
+  }
+  if (!have_sv) fail(path, "no 'SV' section (truncated or not a libsvm model)");
+  if (nr_class != 2) fail(path, "nr_class must be 2, got " + std::to_string(nr_class));
+  if (total_sv < 1 || !have_rho || !have_label) fail(path, "header lacks total_sv, rho or label");
+  if (kernel.empty()) fail(path, "header lacks kernel_type");
+  long rows = 0;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string tok;
+    if (!(ls >> tok)) continue;
+    ++rows;
+    double coef = 0.0;
+    if (!parseDouble(tok, coef))
+      fail(path, "support vector " + std::to_string(rows) + ": bad coefficient");
+    int last = 0;
+    while (ls >> tok) {
+      const auto colon = tok.find(':');
+      double idx = 0.0, val = 0.0;
+      if (colon == std::string::npos || !parseDouble(tok.substr(0, colon), idx) ||
+          !parseDouble(tok.substr(colon + 1), val))
+        fail(path, "support vector " + std::to_string(rows) + ": bad entry '" + tok + "'");
+      const int i = static_cast<int>(idx);
+      if (i <= last)
+        fail(path, "support vector " + std::to_string(rows) + ": indices not increasing");
+      if (i > expected_features)
+        fail(path, "support vector " + std::to_string(rows) + " uses feature " +
+                       std::to_string(i) + " but the feature file has only " +
+                       std::to_string(expected_features) + " (mismatched model)");
+      last = i;
+    }
+  }
+  if (rows != total_sv)
+    fail(path, "expected " + std::to_string(total_sv) + " support vectors, found " +
+                   std::to_string(rows) + " (truncated?)");
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- RangeScaler
+RangeScaler::RangeScaler(double lower, double upper, std::vector<double> min,
+                         std::vector<double> max)
+    : lower_(lower), upper_(upper), min_(std::move(min)), max_(std::move(max)) {
+  if (min_.size() != max_.size()) throw std::invalid_argument("RangeScaler: min/max size");
+  if (!(upper_ > lower_)) throw std::invalid_argument("RangeScaler: upper must exceed lower");
+}
+
+RangeScaler RangeScaler::load(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) fail(path, "cannot open range file");
+  std::vector<std::string> lines;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.find_first_not_of(" \t\r") != std::string::npos) lines.push_back(line);
+  }
+  std::size_t k = 0;
+  if (k < lines.size() && lines[k].rfind('y', 0) == 0) k += 3;  // target scaling section
+  if (k >= lines.size() || lines[k].rfind('x', 0) != 0)
+    fail(path, "not an svm-scale range file (no 'x' line)");
+  ++k;
+  double lower = 0.0, upper = 0.0;
+  {
+    if (k >= lines.size()) fail(path, "truncated range file (no bounds line)");
+    std::istringstream ls(lines[k++]);
+    std::string a, b, extra;
+    if (!(ls >> a >> b) || (ls >> extra) || !parseDouble(a, lower) || !parseDouble(b, upper) ||
+        !(upper > lower))
+      fail(path, "bad 'lower upper' line");
+  }
+  std::vector<double> mins, maxs;
+  for (; k < lines.size(); ++k) {
+    std::istringstream ls(lines[k]);
+    std::string a, b, c, extra;
+    double idx = 0.0, mn = 0.0, mx = 0.0;
+    if (!(ls >> a >> b >> c) || (ls >> extra) || !parseDouble(a, idx) || !parseDouble(b, mn) ||
+        !parseDouble(c, mx))
+      fail(path, "line " + std::to_string(k + 1) + ": expected 'index min max' with finite numbers");
+    if (static_cast<std::size_t>(idx) != mins.size() + 1)
+      fail(path, "line " + std::to_string(k + 1) + ": feature index " + a + " out of order (expected " +
+                     std::to_string(mins.size() + 1) + ")");
+    if (mx < mn) fail(path, "line " + std::to_string(k + 1) + ": max < min");
+    mins.push_back(mn);
+    maxs.push_back(mx);
+  }
+  if (mins.empty()) fail(path, "range file lists no features");
+  return RangeScaler(lower, upper, std::move(mins), std::move(maxs));
+}
+
+RangeScaler RangeScaler::fit(const FeatureMatrix& data, double lower, double upper) {
+  std::vector<double> mn(static_cast<std::size_t>(data.cols())), mx(mn.size());
+  for (Eigen::Index j = 0; j < data.cols(); ++j) {
+    mn[static_cast<std::size_t>(j)] = data.rows() ? data.col(j).minCoeff() : 0.0;
+    mx[static_cast<std::size_t>(j)] = data.rows() ? data.col(j).maxCoeff() : 0.0;
+  }
+  return RangeScaler(lower, upper, std::move(mn), std::move(mx));
+}
+
+void RangeScaler::save(const std::string& path) const {
+  std::ofstream out(path);
+  if (!out) fail(path, "cannot write range file");
+  out << std::setprecision(17) << "x\n" << lower_ << ' ' << upper_ << '\n';
+  for (std::size_t i = 0; i < min_.size(); ++i)
+    out << i + 1 << ' ' << min_[i] << ' ' << max_[i] << '\n';
+  if (!out) fail(path, "write failed");
+}
+
+double RangeScaler::scale(int feature, double value) const {
+  const double mn = min_[static_cast<std::size_t>(feature)];
+  const double mx = max_[static_cast<std::size_t>(feature)];
+  if (mx == mn) return 0.0;  // svm-scale omits the feature: 0 in libsvm's sparse format
+  if (value == mn) return lower_;
+  if (value == mx) return upper_;
+  return lower_ + (upper_ - lower_) * (value - mn) / (mx - mn);
+}
+
+void RangeScaler::apply(FeatureMatrix& data) const {
+  if (data.cols() != featureCount())
+    throw std::invalid_argument("RangeScaler: " + std::to_string(data.cols()) +
+                                " features given, range file has " +
+                                std::to_string(featureCount()));
+  for (Eigen::Index i = 0; i < data.rows(); ++i)
+    for (Eigen::Index j = 0; j < data.cols(); ++j)
+      data(i, j) = scale(static_cast<int>(j), data(i, j));
+}
+
+// -------------------------------------------------------------- SvmClassifier
+SvmClassifier::SvmClassifier(const std::string& model_path, const std::string& range_path,
+                             int expected_features)
+    : scaler_(RangeScaler::load(range_path)) {
+  if (scaler_.featureCount() != expected_features)
+    fail(range_path, "lists " + std::to_string(scaler_.featureCount()) +
+                         " features but the feature file has " +
+                         std::to_string(expected_features) + " (mismatched model)");
+  validateModelFile(model_path, expected_features);
+  model_ = svm_load_model(model_path.c_str());
+  if (!model_) fail(model_path, "libsvm could not load the model");
+  if (svm_get_nr_class(model_) != 2) fail(model_path, "not a two-class model");
+  int labels[2];
+  svm_get_labels(model_, labels);
+  if (labels[0] != 1 && labels[1] != 1) fail(model_path, "no class labelled +1 (graspable)");
+  sign_ = labels[0] == 1 ? 1.0 : -1.0;
+  rbf_ = model_->param.kernel_type == RBF;
+  gamma_ = model_->param.gamma;
+  rho_ = model_->rho[0];
+  const int m = model_->l;
+  sv_.setZero(m, expected_features);
+  coef_.resize(m);
+  for (int i = 0; i < m; ++i) {
+    coef_[i] = model_->sv_coef[0][i];
+    for (const svm_node* p = model_->SV[i]; p->index != -1; ++p) sv_(i, p->index - 1) = p->value;
+  }
+  sv_sq_ = sv_.rowwise().squaredNorm();
+}
+
+SvmClassifier::~SvmClassifier() {
+  if (model_) svm_free_and_destroy_model(&model_);
+}
+
+void SvmClassifier::decide(const FeatureMatrix& raw, Eigen::VectorXd& out) const {
+  FeatureMatrix x = raw;
+  scaler_.apply(x);
+  if (!rbf_) {
+    decideWithLibsvm(x, out);
+    return;
+  }
+  // ||x - s||^2 = |x|^2 + |s|^2 - 2 x.s, all support vectors at once (one GEMM).
+  Eigen::MatrixXd k = x * sv_.transpose();
+  const Eigen::VectorXd x_sq = x.rowwise().squaredNorm();
+  k = ((-2.0 * k).colwise() + x_sq).rowwise() + sv_sq_.transpose();
+  k = (-gamma_ * k.array().max(0.0)).exp().matrix();
+  out = sign_ * ((k * coef_).array() - rho_).matrix();
+}
+
+void SvmClassifier::decideWithLibsvm(const FeatureMatrix& scaled, Eigen::VectorXd& out) const {
+  out.resize(scaled.rows());
+  std::vector<svm_node> nodes(static_cast<std::size_t>(scaled.cols()) + 1);
+  for (Eigen::Index i = 0; i < scaled.rows(); ++i) {
+    std::size_t n = 0;
+    for (Eigen::Index j = 0; j < scaled.cols(); ++j) {
+      if (scaled(i, j) == 0.0) continue;  // sparse, as svm-scale writes it
+      nodes[n].index = static_cast<int>(j) + 1;
+      nodes[n].value = scaled(i, j);
+      ++n;
+    }
+    nodes[n].index = -1;
+    double dec = 0.0;
+    svm_predict_values(model_, nodes.data(), &dec);
+    out[i] = sign_ * dec;
+  }
+}
+
+ModelFiles ModelFiles::inFolder(const std::string& dir) {
+  return {dir + "/features.txt", dir + "/range.txt", dir + "/model.svm"};
+}
+
+}  // namespace haf_grasp

@@ -1,0 +1,217 @@
+#include "haf_grasp/core/features.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace haf_grasp {
+namespace {
+
+bool overlaps(const Rect& a, const Rect& b) {
+  return a.r0 <= b.r1 && b.r0 <= a.r1 && a.c0 <= b.c1 && b.c0 <= a.c1;
+}
+
+std::string rectText(const Rect& r) {
+  std::ostringstream s;
+  s << r.r0 << ' ' << r.c0 << ' ' << r.r1 << ' ' << r.c1;
+  return s.str();
+}
+
+}  // namespace
+
+void Feature::validate(int window) const {
+  for (const Rect& r : regions) {
+    if (r.r0 < 0 || r.c0 < 0 || r.r1 >= window || r.c1 >= window || r.r0 > r.r1 || r.c0 > r.c1) {
+      throw std::invalid_argument("region " + rectText(r) + " is empty or outside the " +
+                                  std::to_string(window) + "x" + std::to_string(window) +
+                                  " window");
+    }
+  }
+  if (type == Type::kHaf) {
+    if (regions.size() < 2 || regions.size() > 4)
+      throw std::invalid_argument("a HAF needs 2 to 4 regions, got " +
+                                  std::to_string(regions.size()));
+    if (weights.size() != regions.size())
+      throw std::invalid_argument("a HAF needs one weight per region");
+    for (double w : weights)
+      if (!std::isfinite(w)) throw std::invalid_argument("HAF weight is not finite");
+  } else {
+    if (regions.size() != 3)
+      throw std::invalid_argument("a SHAF needs exactly 3 regions, got " +
+                                  std::to_string(regions.size()));
+    if (!weights.empty()) throw std::invalid_argument("a SHAF has no weights");
+    if (regions[0].cells() != regions[1].cells() || regions[1].cells() != regions[2].cells())
+      throw std::invalid_argument("SHAF regions must have equal size");
+    if (overlaps(regions[0], regions[1]) || overlaps(regions[1], regions[2]) ||
+        overlaps(regions[0], regions[2]))
+      throw std::invalid_argument("SHAF regions must be disjoint");
+  }
+}
+
+FeatureSet::FeatureSet(int window, std::vector<Feature> features)
+    : window_(window), features_(std::move(features)) {
+  if (window_ < 2) throw std::invalid_argument("feature window must be >= 2 cells");
+  for (std::size_t i = 0; i < features_.size(); ++i) {
+    try {
+      features_[i].validate(window_);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("feature " + std::to_string(i + 1) + ": " + e.what());
+    }
+  }
+  compile();
+}
+
+void FeatureSet::compile() {
+  regions_.clear();
+  first_region_.clear();
+  for (const Feature& f : features_) {
+    first_region_.push_back(static_cast<int>(regions_.size()));
+    for (std::size_t k = 0; k < f.regions.size(); ++k) {
+      const Rect& r = f.regions[k];
+      const double w = f.type == Feature::Type::kHaf ? f.weights[k] : 1.0;
+      regions_.push_back({r.r0, r.c0, r.r1 + 1, r.c1 + 1, w});
+    }
+  }
+  first_region_.push_back(static_cast<int>(regions_.size()));
+}
+
+FeatureSet FeatureSet::load(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open feature file");
+  return parse(in, path);
+}
+
+FeatureSet FeatureSet::parse(std::istream& in, const std::string& source) {
+  std::string line;
+  int line_no = 0;
+  int window = -1;
+  bool have_magic = false;
+  std::vector<Feature> features;
+  auto fail = [&](const std::string& what) {
+    throw std::runtime_error(source + ":" + std::to_string(line_no) + ": " + what);
+  };
+  while (std::getline(in, line)) {
+    ++line_no;
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.erase(hash);
+    std::istringstream ls(line);
+    std::string key;
+    if (!(ls >> key)) continue;
+    if (!have_magic) {
+      int version = 0;
+      if (key != "haf_grasp_features" || !(ls >> version) || version != 1)
+        fail("not a haf_grasp feature file (expected 'haf_grasp_features 1')");
+      have_magic = true;
+      continue;
+    }
+    if (key == "window") {
+      if (!(ls >> window) || window < 2 || window > 256) fail("bad window size");
+      continue;
+    }
+    if (window < 0) fail("'window N' must come before the first feature");
+    Feature f;
+    if (key == "haf") {
+      f.type = Feature::Type::kHaf;
+      double w;
+      Rect r;
+      while (ls >> w) {
+        if (!(ls >> r.r0 >> r.c0 >> r.r1 >> r.c1)) fail("HAF region needs 'weight r0 c0 r1 c1'");
+        f.weights.push_back(w);
+        f.regions.push_back(r);
+      }
+    } else if (key == "shaf") {
+      f.type = Feature::Type::kShaf;
+      Rect r;
+      while (ls >> r.r0) {
+        if (!(ls >> r.c0 >> r.r1 >> r.c1)) fail("SHAF region needs 'r0 c0 r1 c1'");
+        f.regions.push_back(r);
+      }
+    } else {
+      fail("unknown keyword '" + key + "'");
+    }
+    if (!ls.eof()) fail("unparseable value");
+    try {
+      f.validate(window);
+    } catch (const std::invalid_argument& e) {
+      fail(e.what());
+    }
+    features.push_back(std::move(f));
+  }
+  if (!have_magic) fail("empty feature file");
+  if (features.empty()) fail("no features");
+  return FeatureSet(window, std::move(features));
+}
+
+void FeatureSet::write(std::ostream& out) const {
+  out << "haf_grasp_features 1\n"
+      << "# haf  w r0 c0 r1 c1  w r0 c0 r1 c1 ...   (2-4 regions, value = sum_i w_i * sum(H in R_i))\n"
+      << "# shaf r0 c0 r1 c1 (side a)  r0 c0 r1 c1 (centre)  r0 c0 r1 c1 (side b)\n"
+      << "# rectangles are inclusive window cells; rows along +y, cols along +x (closing axis)\n"
+      << "window " << window_ << "\n";
+  out << std::setprecision(std::numeric_limits<double>::max_digits10);
+  for (const Feature& f : features_) {
+    out << (f.type == Feature::Type::kHaf ? "haf" : "shaf");
+    for (std::size_t k = 0; k < f.regions.size(); ++k) {
+      out << "  ";
+      if (f.type == Feature::Type::kHaf) out << f.weights[k] << ' ';
+      out << rectText(f.regions[k]);
+    }
+    out << '\n';
+  }
+}
+
+void FeatureSet::save(const std::string& path) const {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot write feature file");
+  write(out);
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+void FeatureSet::evaluate(const AccumulatedGrid& ah, int row0, int col0, double* out) const {
+  const std::size_t stride = ah.stride();
+  const double* base = ah.data() + static_cast<std::size_t>(row0) * stride + col0;
+  const int n = size();
+  for (int i = 0; i < n; ++i) {
+    const int k0 = first_region_[static_cast<std::size_t>(i)];
+    const int k1 = first_region_[static_cast<std::size_t>(i) + 1];
+    if (features_[static_cast<std::size_t>(i)].type == Feature::Type::kHaf) {
+      double v = 0.0;
+      for (int k = k0; k < k1; ++k) {
+        const CompiledRegion& g = regions_[static_cast<std::size_t>(k)];
+        const double s = base[g.dr1 * stride + g.dc1] - base[g.dr0 * stride + g.dc1] -
+                         base[g.dr1 * stride + g.dc0] + base[g.dr0 * stride + g.dc0];
+        v += g.weight * s;
+      }
+      out[i] = v;
+    } else {
+      double s[3];
+      for (int k = 0; k < 3; ++k) {
+        const CompiledRegion& g = regions_[static_cast<std::size_t>(k0 + k)];
+        s[k] = base[g.dr1 * stride + g.dc1] - base[g.dr0 * stride + g.dc1] -
+               base[g.dr1 * stride + g.dc0] + base[g.dr0 * stride + g.dc0];
+      }
+      out[i] = shafValue(s[0], s[1], s[2]);
+    }
+  }
+}
+
+void FeatureSet::evaluateBatch(
+    const AccumulatedGrid& ah, const std::vector<int>& rows0, const std::vector<int>& cols0,
+    Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> out)
+    const {
+  if (rows0.size() != cols0.size() || out.rows() != static_cast<Eigen::Index>(rows0.size()) ||
+      out.cols() != size())
+    throw std::invalid_argument("FeatureSet::evaluateBatch: shape mismatch");
+  for (std::size_t i = 0; i < rows0.size(); ++i) {
+    if (rows0[i] < 0 || cols0[i] < 0 || rows0[i] + window_ > ah.rows() ||
+        cols0[i] + window_ > ah.cols())
+      throw std::out_of_range("FeatureSet::evaluateBatch: window outside the grid");
+    evaluate(ah, rows0[i], cols0[i], out.row(static_cast<Eigen::Index>(i)).data());
+  }
+}
+
+}  // namespace haf_grasp

@@ -1,0 +1,441 @@
+#include "haf_grasp/core/grasp_detector.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <thread>
+
+namespace haf_grasp {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+using Clock = std::chrono::steady_clock;
+
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+std::vector<double> evenRolls(int count, double span) {
+  std::vector<double> r;
+  for (int i = 0; i < count; ++i) r.push_back(span * i / count);
+  return r;
+}
+
+}  // namespace
+
+const char* toString(DetectionStatus s) {
+  switch (s) {
+    case DetectionStatus::kOk: return "ok";
+    case DetectionStatus::kNoGrasp: return "no_grasp";
+    case DetectionStatus::kTimeout: return "timeout";
+    case DetectionStatus::kThresholdReached: return "threshold_reached";
+  }
+  return "unknown";
+}
+
+DetectorParameters DetectorParameters::top() { return DetectorParameters(); }
+
+DetectorParameters DetectorParameters::full() {
+  DetectorParameters p;
+  p.tilts = {0.0, 20.0 * kPi / 180.0, 40.0 * kPi / 180.0};
+  p.width_fractions = {1.0, 1.0 / 2.0, 1.0 / 3.0};
+  return p;
+}
+
+void DetectorParameters::validate() const {
+  auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
+  if (!(cell_size > 0.0 && cell_size < 1.0)) bad("cell_size must be in (0, 1) m");
+  for (double r : rolls)
+    if (!std::isfinite(r)) bad("rolls must be finite");
+  if (tilts.empty()) bad("tilts must not be empty");
+  for (double t : tilts)
+    if (!(t >= 0.0 && t < kPi / 2)) bad("tilts must be in [0, 90) deg");
+  if (width_fractions.empty()) bad("width_fractions must not be empty");
+  for (double f : width_fractions)
+    if (!(f > 0.0 && f <= 1.0)) bad("width_fractions must be in (0, 1]");
+  if (!search_center.allFinite()) bad("search_center must be finite");
+  if (!(search_size.x() >= 0.0 && search_size.y() >= 0.0 && search_size.allFinite()))
+    bad("search_size must be >= 0 m (0 = automatic)");
+  if (!(max_auto_search_size > 0.0)) bad("max_auto_search_size must be > 0 m");
+  if (!(max_time > 0.0)) bad("max_time must be > 0 s");
+  if (std::isnan(quality_threshold)) bad("quality_threshold must not be NaN");
+  if (top_k < 1) bad("top_k must be >= 1");
+  if (picks_per_hypothesis < 1) bad("picks_per_hypothesis must be >= 1");
+  if (!(suppression_radius >= 0.0)) bad("suppression_radius must be >= 0 m");
+  if (!std::isfinite(min_center_height)) bad("min_center_height must be finite");
+  if (!(max_opening_width > 0.0)) bad("max_opening_width must be > 0 m");
+  if (threads < 0) bad("threads must be >= 0");
+}
+
+struct GraspDetector::Prepared {
+  Eigen::Isometry3d table_from_input = Eigen::Isometry3d::Identity();
+  std::vector<Eigen::Vector3f> points;  // table frame, cropped around the search area
+  Eigen::Vector2d center{0, 0}, size{0, 0};
+  double zmax = 0.0;
+};
+
+GraspDetector::GraspDetector(FeatureSet features, std::shared_ptr<const Classifier> classifier,
+                             DetectorParameters params)
+    : features_(std::move(features)),
+      classifier_(std::move(classifier)),
+      params_(std::move(params)),
+      kernel_(params_.weighting) {
+  params_.validate();
+  if (!classifier_) throw std::invalid_argument("GraspDetector: no classifier");
+  if (classifier_->featureCount() != features_.size())
+    throw std::invalid_argument("GraspDetector: classifier expects " +
+                                std::to_string(classifier_->featureCount()) +
+                                " features, feature set has " + std::to_string(features_.size()));
+}
+
+GraspDetector GraspDetector::fromModelDir(const std::string& model_dir, DetectorParameters params) {
+  const ModelFiles files = ModelFiles::inFolder(model_dir);
+  FeatureSet features = FeatureSet::load(files.features);
+  auto svm = std::make_shared<SvmClassifier>(files.model, files.range, features.size());
+  return GraspDetector(std::move(features), std::move(svm), std::move(params));
+}
+
+std::vector<Hypothesis> GraspDetector::hypotheses() const {
+  std::vector<Hypothesis> out;
+  for (double tilt : params_.tilts) {
+    const std::vector<double> rolls =
+        !params_.rolls.empty() ? params_.rolls
+                               : (tilt == 0.0 ? evenRolls(12, kPi) : evenRolls(24, 2 * kPi));
+    for (double f : params_.width_fractions)
+      for (double roll : rolls) out.push_back({roll, tilt, f});
+  }
+  return out;
+}
+
+GraspDetector::Prepared GraspDetector::prepare(const pcl::PointCloud<pcl::PointXYZ>& cloud) const {
+  using Code = DetectionError::Code;
+  if (cloud.empty()) throw DetectionError(Code::kEmptyCloud, "the cloud has no points");
+  Prepared prep;
+  std::vector<Eigen::Vector3f> finite;
+  finite.reserve(cloud.size());
+  for (const auto& p : cloud.points)
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))
+      finite.emplace_back(p.x, p.y, p.z);
+  if (finite.empty())
+    throw DetectionError(Code::kNoFinitePoints,
+                         "all " + std::to_string(cloud.size()) + " points are NaN or infinite");
+  if (params_.fit_table) {
+    const TableFit fit = fitTable(cloud, params_.table_fit);
+    if (!fit.found)
+      throw DetectionError(Code::kTableNotFound, "no supporting plane found (fit_table)");
+    prep.table_from_input = fit.table_from_input;
+  }
+  const Eigen::Isometry3f t = prep.table_from_input.cast<float>();
+  for (auto& p : finite) p = t * p;
+
+  // Search area (table frame).
+  Eigen::Vector2d lo(1e30, 1e30), hi(-1e30, -1e30);
+  auto grow = [&](bool objects_only) {
+    for (const auto& p : finite) {
+      if (objects_only && p.z() < params_.min_center_height) continue;
+      lo = lo.cwiseMin(p.head<2>().cast<double>());
+      hi = hi.cwiseMax(p.head<2>().cast<double>());
+    }
+  };
+  grow(true);
+  if (lo.x() > hi.x()) grow(false);
+  const double cap = params_.max_auto_search_size;
+  if (params_.search_center_set) {
+    const Eigen::Vector3d c = prep.table_from_input * params_.search_center;
+    prep.center = c.head<2>();
+  } else {
+    prep.center = 0.5 * (lo + hi);
+  }
+  for (int i = 0; i < 2; ++i) {
+    double s = params_.search_size[i];
+    if (s <= 0.0) {
+      const double reach = params_.search_center_set
+                               ? 2.0 * std::max(std::abs(hi[i] - prep.center[i]),
+                                                std::abs(lo[i] - prep.center[i]))
+                               : hi[i] - lo[i];
+      s = std::min(std::max(reach, params_.cell_size), cap);
+    }
+    prep.size[i] = s;
+  }
+
+  double max_tilt = 0.0;
+  for (double tl : params_.tilts) max_tilt = std::max(max_tilt, tl);
+  double zmax = 0.0;
+  for (const auto& p : finite) zmax = std::max(zmax, static_cast<double>(p.z()));
+  const double margin = 0.5 * features_.window() * params_.cell_size + zmax * std::tan(max_tilt) +
+                        2.0 * params_.cell_size;
+  std::size_t inside = 0;
+  prep.points.reserve(finite.size());
+  for (const auto& p : finite) {
+    const double dx = std::abs(p.x() - prep.center.x()), dy = std::abs(p.y() - prep.center.y());
+    if (dx <= 0.5 * prep.size.x() + margin && dy <= 0.5 * prep.size.y() + margin) {
+      prep.points.push_back(p);
+      if (dx <= 0.5 * prep.size.x() && dy <= 0.5 * prep.size.y()) ++inside;
+    }
+  }
+  if (inside == 0)
+    throw DetectionError(Code::kNoPointsInSearchArea,
+                         "no point inside the search area (centre " +
+                             std::to_string(prep.center.x()) + ", " +
+                             std::to_string(prep.center.y()) + ", size " +
+                             std::to_string(prep.size.x()) + " x " +
+                             std::to_string(prep.size.y()) + " m in the table frame)");
+  prep.zmax = zmax;
+  return prep;
+}
+
+HypothesisGrids GraspDetector::run(const Prepared& prep, const Hypothesis& h,
+                                   std::map<std::string, double>* cpu_ms) const {
+  auto t0 = Clock::now();
+  HypothesisGrids out;
+  out.hypothesis = h;
+  const double cell = params_.cell_size;
+  const int window = features_.window();
+  const int half = window / 2;
+  const double sx = 1.0 / h.width_fraction;
+  const Eigen::Matrix3d rot = (Eigen::AngleAxisd(h.roll, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(h.tilt, Eigen::Vector3d::UnitX()))
+                                  .toRotationMatrix();
+  const Eigen::Vector3d origin(prep.center.x(), prep.center.y(), 0.0);
+  out.table_from_grasp.linear() = rot;
+  out.table_from_grasp.translation() = origin;
+  out.scale_x = sx;
+  out.cell_size = cell;
+
+  // Grid bounds: the search box (table frame, z in [0, zmax]) seen in the scaled grasp frame.
+  Eigen::Vector2d glo(1e30, 1e30), ghi(-1e30, -1e30);
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d corner(prep.center.x() + ((k & 1) ? 0.5 : -0.5) * prep.size.x(),
+                                 prep.center.y() + ((k & 2) ? 0.5 : -0.5) * prep.size.y(),
+                                 (k & 4) ? prep.zmax : 0.0);
+    Eigen::Vector3d g = rot.transpose() * (corner - origin);
+    g.x() *= sx;
+    glo = glo.cwiseMin(g.head<2>());
+    ghi = ghi.cwiseMax(g.head<2>());
+  }
+  const int c_lo = static_cast<int>(std::floor(glo.x() / cell)) - half - 1;
+  const int c_hi = static_cast<int>(std::ceil(ghi.x() / cell)) + half + 1;
+  const int r_lo = static_cast<int>(std::floor(glo.y() / cell)) - half - 1;
+  const int r_hi = static_cast<int>(std::ceil(ghi.y() / cell)) + half + 1;
+  const int cols = c_hi - c_lo, rows = r_hi - r_lo;
+  out.origin_x = c_lo * cell;
+  out.origin_y = r_lo * cell;
+
+  HeightGrid::Parameters gp;
+  gp.cell_size = cell;
+  HeightGrid grid(rows, cols, out.origin_x, out.origin_y, gp);
+  const Eigen::Matrix3f rt = rot.transpose().cast<float>();
+  const Eigen::Vector3f of = origin.cast<float>();
+  for (const auto& p : prep.points) {
+    Eigen::Vector3f g = rt * (p - of);
+    grid.addPoint(g.x() * sx, g.y(), g.z());
+  }
+  std::vector<unsigned char> occ(static_cast<std::size_t>(rows) * cols);
+  float zmin = std::numeric_limits<float>::infinity();
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      const bool o = grid.occupied(r, c);
+      occ[static_cast<std::size_t>(r) * cols + c] = o;
+      if (o) zmin = std::min(zmin, grid.at(r, c));
+    }
+  // Tilted grids have no table at z = 0: heights are taken relative to the lowest cell.
+  out.z_shift = (h.tilt == 0.0 || !std::isfinite(zmin)) ? 0.0 : zmin;
+  grid.finalize(static_cast<float>(out.z_shift));
+  out.heights = grid.heights().array() - static_cast<float>(out.z_shift);
+  AccumulatedGrid ah(out.heights);
+  if (cpu_ms) (*cpu_ms)["grid"] += msSince(t0);
+
+  // Candidate windows: corner (r, c) is the window centre; the window spans rows r-half ..
+  // r+half-1 and cols c-half .. c+half-1.
+  t0 = Clock::now();
+  std::vector<int> rows0, cols0;
+  std::vector<Eigen::Vector3d> centers;  // table frame
+  auto centerOf = [&](int r, int c, Eigen::Vector3d& center) {
+    float top = -std::numeric_limits<float>::infinity();
+    for (int rr = r - 1; rr <= r; ++rr)
+      for (int cc = c - 1; cc <= c; ++cc)
+        if (occ[static_cast<std::size_t>(rr) * cols + cc])
+          top = std::max(top, grid.heights()(rr, cc));
+    if (!std::isfinite(top)) return false;
+    const Eigen::Vector3d g((out.origin_x + c * cell) / sx, out.origin_y + r * cell, top);
+    center = origin + rot * g;
+    return true;
+  };
+  for (int r = half; r <= rows - half; ++r) {
+    for (int c = half; c <= cols - half; ++c) {
+      Eigen::Vector3d p;
+      if (!centerOf(r, c, p)) continue;
+      if (p.z() < params_.min_center_height) continue;
+      if (std::abs(p.x() - prep.center.x()) > 0.5 * prep.size.x() ||
+          std::abs(p.y() - prep.center.y()) > 0.5 * prep.size.y())
+        continue;
+      rows0.push_back(r - half);
+      cols0.push_back(c - half);
+      centers.push_back(p);
+    }
+  }
+  const std::size_t n = rows0.size();
+  out.windows_classified = static_cast<int>(n);
+  out.decision.setConstant(rows + 1, cols + 1, std::numeric_limits<float>::quiet_NaN());
+  IndicatorGrid indicator = IndicatorGrid::Zero(rows + 1, cols + 1);
+  IndicatorGrid margin = IndicatorGrid::Zero(rows + 1, cols + 1);
+  if (n > 0) {
+    FeatureMatrix x(static_cast<Eigen::Index>(n), features_.size());
+    features_.evaluateBatch(ah, rows0, cols0, x);
+    if (cpu_ms) (*cpu_ms)["features"] += msSince(t0);
+    t0 = Clock::now();
+    Eigen::VectorXd dec;
+    classifier_->decide(x, dec);
+    for (std::size_t i = 0; i < n; ++i) {
+      const int r = rows0[i] + half, c = cols0[i] + half;
+      const float d = static_cast<float>(dec[static_cast<Eigen::Index>(i)]);
+      out.decision(r, c) = d;
+      if (d > 0.0f) {
+        indicator(r, c) = 1.0f;
+        margin(r, c) = d;
+      }
+    }
+    if (cpu_ms) (*cpu_ms)["classify"] += msSince(t0);
+  }
+
+  // Weighting (eq. 5) and picks.
+  t0 = Clock::now();
+  weightIndicators(indicator, kernel_, out.evaluation);
+  IndicatorGrid weighted_margin;
+  weightValues(indicator, margin, kernel_, weighted_margin);
+  const float total = kernel_.total();
+  std::vector<unsigned char> mask(static_cast<std::size_t>(rows + 1) * (cols + 1), 1);
+  const double rad_cells = params_.suppression_radius / cell;
+  const Eigen::Vector3d approach = rot * Eigen::Vector3d(0, 0, -1);
+  const Eigen::Vector3d closing = rot * Eigen::Vector3d(1, 0, 0);
+  const double opening = h.width_fraction * params_.max_opening_width;
+  for (int k = 0; k < params_.picks_per_hypothesis; ++k) {
+    const Cell best = pickBestCell(out.evaluation, &mask);
+    if (!best.valid()) break;
+    Grasp g;
+    const double m = weighted_margin(best.row, best.col) / total;
+    g.score = out.evaluation(best.row, best.col) + m / (1.0 + m);
+    centerOf(best.row, best.col, g.center);
+    g.approach = approach;
+    g.closing = closing;
+    g.roll = h.roll;
+    g.tilt = h.tilt;
+    g.width_fraction = h.width_fraction;
+    g.opening_width = opening;
+    g.finger_points = {g.center - 0.5 * opening * closing, g.center + 0.5 * opening * closing};
+    out.picks.push_back(g);
+    const int rr = static_cast<int>(std::ceil(rad_cells));
+    const int rc = static_cast<int>(std::ceil(rad_cells * sx));
+    for (int dr = -rr; dr <= rr; ++dr)
+      for (int dc = -rc; dc <= rc; ++dc) {
+        const int r = best.row + dr, c = best.col + dc;
+        if (r < 0 || c < 0 || r > rows || c > cols) continue;
+        const double dx = dc / sx, dy = dr;
+        if (dx * dx + dy * dy <= rad_cells * rad_cells || (dr == 0 && dc == 0))
+          mask[static_cast<std::size_t>(r) * (cols + 1) + c] = 0;
+      }
+  }
+  if (cpu_ms) (*cpu_ms)["weighting"] += msSince(t0);
+  return out;
+}
+
+HypothesisGrids GraspDetector::evaluate(const pcl::PointCloud<pcl::PointXYZ>& cloud,
+                                        const Hypothesis& hypothesis) const {
+  const Prepared prep = prepare(cloud);
+  HypothesisGrids g = run(prep, hypothesis, nullptr);
+  return g;
+}
+
+DetectionResult GraspDetector::detect(const pcl::PointCloud<pcl::PointXYZ>& cloud,
+                                      const std::atomic<bool>* cancel) const {
+  const auto start = Clock::now();
+  DetectionResult result;
+  const Prepared prep = prepare(cloud);
+  result.table_from_input = prep.table_from_input;
+  result.search_center = prep.center;
+  result.search_size = prep.size;
+  const double prepare_ms = msSince(start);
+
+  const std::vector<Hypothesis> hyps = hypotheses();
+  result.hypotheses_total = static_cast<int>(hyps.size());
+  std::vector<std::vector<Grasp>> picks(hyps.size());
+  std::vector<int> windows(hyps.size(), 0);
+  std::vector<unsigned char> done(hyps.size(), 0);
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> timed_out{false}, threshold_hit{false};
+  std::mutex timing_mutex;
+  std::map<std::string, double> cpu;
+  const bool use_threshold = params_.quality_threshold > 0.0;
+  const auto deadline_s = params_.max_time;
+
+  auto worker = [&]() {
+    std::map<std::string, double> local;
+    for (;;) {
+      if ((cancel && cancel->load()) ||
+          std::chrono::duration<double>(Clock::now() - start).count() > deadline_s) {
+        timed_out = true;
+        break;
+      }
+      if (threshold_hit) break;
+      const std::size_t i = next.fetch_add(1);
+      if (i >= hyps.size()) break;
+      HypothesisGrids g = run(prep, hyps[i], &local);
+      windows[i] = g.windows_classified;
+      picks[i] = std::move(g.picks);
+      done[i] = 1;
+      if (use_threshold)
+        for (const Grasp& gr : picks[i])
+          if (gr.score >= params_.quality_threshold) threshold_hit = true;
+    }
+    std::lock_guard<std::mutex> lock(timing_mutex);
+    for (const auto& kv : local) cpu[kv.first] += kv.second;
+  };
+  unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t nthreads =
+      std::min<std::size_t>(params_.threads > 0 ? static_cast<std::size_t>(params_.threads) : hw,
+                            hyps.size());
+  std::vector<std::thread> pool;
+  for (std::size_t t = 1; t < nthreads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+
+  struct Ranked {
+    const Grasp* g;
+    std::size_t hyp, pick;
+  };
+  std::vector<Ranked> all;
+  for (std::size_t i = 0; i < hyps.size(); ++i) {
+    result.hypotheses_done += done[i];
+    result.windows_classified += windows[i];
+    for (std::size_t k = 0; k < picks[i].size(); ++k) all.push_back({&picks[i][k], i, k});
+  }
+  std::sort(all.begin(), all.end(), [](const Ranked& a, const Ranked& b) {
+    if (a.g->score != b.g->score) return a.g->score > b.g->score;
+    if (a.hyp != b.hyp) return a.hyp < b.hyp;
+    return a.pick < b.pick;
+  });
+  const Eigen::Isometry3d input_from_table = prep.table_from_input.inverse();
+  for (std::size_t k = 0; k < all.size() && k < static_cast<std::size_t>(params_.top_k); ++k) {
+    Grasp g = *all[k].g;
+    g.center = input_from_table * g.center;
+    for (auto& f : g.finger_points) f = input_from_table * f;
+    g.approach = input_from_table.linear() * g.approach;
+    g.closing = input_from_table.linear() * g.closing;
+    if (k == 0) result.best_hypothesis = hyps[all[k].hyp];
+    result.grasps.push_back(g);
+  }
+  const bool incomplete = result.hypotheses_done < result.hypotheses_total;
+  if (incomplete && timed_out)
+    result.status = DetectionStatus::kTimeout;
+  else if (incomplete && threshold_hit)
+    result.status = DetectionStatus::kThresholdReached;
+  else
+    result.status = result.grasps.empty() ? DetectionStatus::kNoGrasp : DetectionStatus::kOk;
+  result.timing_ms = cpu;
+  result.timing_ms["prepare"] = prepare_ms;
+  result.timing_ms["total"] = msSince(start);
+  return result;
+}
+
+}  // namespace haf_grasp
