@@ -14,7 +14,7 @@ set(HAF_SHARED_DIR "${HAF_DEFAULT_SHARED_DIR}" CACHE PATH "Folder holding the sh
 
 find_package(catkin REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
-find_package(PCL 1.10 REQUIRED COMPONENTS common io sample_consensus segmentation)
+find_package(PCL 1.10 REQUIRED COMPONENTS common io sample_consensus)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(PNG REQUIRED)

@@ -71,8 +71,7 @@ void DetectorParameters::validate() const {
 struct GraspDetector::Prepared {
   Eigen::Isometry3d table_from_input = Eigen::Isometry3d::Identity();
   std::vector<Eigen::Vector3f> points;  // table frame, cropped around the search area
-  Eigen::Vector2d center{0, 0}, size{0, 0};
-  double zmax = 0.0;
+  SearchArea area;
 };
 
 GraspDetector::GraspDetector(FeatureSet features, std::shared_ptr<const Classifier> classifier,
@@ -143,20 +142,20 @@ GraspDetector::Prepared GraspDetector::prepare(const pcl::PointCloud<pcl::PointX
   const double cap = params_.max_auto_search_size;
   if (params_.search_center_set) {
     const Eigen::Vector3d c = prep.table_from_input * params_.search_center;
-    prep.center = c.head<2>();
+    prep.area.center = c.head<2>();
   } else {
-    prep.center = 0.5 * (lo + hi);
+    prep.area.center = 0.5 * (lo + hi);
   }
   for (int i = 0; i < 2; ++i) {
     double s = params_.search_size[i];
     if (s <= 0.0) {
       const double reach = params_.search_center_set
-                               ? 2.0 * std::max(std::abs(hi[i] - prep.center[i]),
-                                                std::abs(lo[i] - prep.center[i]))
+                               ? 2.0 * std::max(std::abs(hi[i] - prep.area.center[i]),
+                                                std::abs(lo[i] - prep.area.center[i]))
                                : hi[i] - lo[i];
       s = std::min(std::max(reach, params_.cell_size), cap);
     }
-    prep.size[i] = s;
+    prep.area.size[i] = s;
   }
 
   double max_tilt = 0.0;
@@ -168,20 +167,20 @@ GraspDetector::Prepared GraspDetector::prepare(const pcl::PointCloud<pcl::PointX
   std::size_t inside = 0;
   prep.points.reserve(finite.size());
   for (const auto& p : finite) {
-    const double dx = std::abs(p.x() - prep.center.x()), dy = std::abs(p.y() - prep.center.y());
-    if (dx <= 0.5 * prep.size.x() + margin && dy <= 0.5 * prep.size.y() + margin) {
+    const double dx = std::abs(p.x() - prep.area.center.x()), dy = std::abs(p.y() - prep.area.center.y());
+    if (dx <= 0.5 * prep.area.size.x() + margin && dy <= 0.5 * prep.area.size.y() + margin) {
       prep.points.push_back(p);
-      if (dx <= 0.5 * prep.size.x() && dy <= 0.5 * prep.size.y()) ++inside;
+      if (dx <= 0.5 * prep.area.size.x() && dy <= 0.5 * prep.area.size.y()) ++inside;
     }
   }
   if (inside == 0)
     throw DetectionError(Code::kNoPointsInSearchArea,
                          "no point inside the search area (centre " +
-                             std::to_string(prep.center.x()) + ", " +
-                             std::to_string(prep.center.y()) + ", size " +
-                             std::to_string(prep.size.x()) + " x " +
-                             std::to_string(prep.size.y()) + " m in the table frame)");
-  prep.zmax = zmax;
+                             std::to_string(prep.area.center.x()) + ", " +
+                             std::to_string(prep.area.center.y()) + ", size " +
+                             std::to_string(prep.area.size.x()) + " x " +
+                             std::to_string(prep.area.size.y()) + " m in the table frame)");
+  prep.area.zmax = zmax;
   return prep;
 }
 
@@ -189,106 +188,33 @@ HypothesisGrids GraspDetector::run(const Prepared& prep, const Hypothesis& h,
                                    std::map<std::string, double>* cpu_ms) const {
   auto t0 = Clock::now();
   HypothesisGrids out;
-  out.hypothesis = h;
-  const double cell = params_.cell_size;
-  const int window = features_.window();
-  const int half = window / 2;
-  const double sx = 1.0 / h.width_fraction;
-  const Eigen::Matrix3d rot = (Eigen::AngleAxisd(h.roll, Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(h.tilt, Eigen::Vector3d::UnitX()))
-                                  .toRotationMatrix();
-  const Eigen::Vector3d origin(prep.center.x(), prep.center.y(), 0.0);
-  out.table_from_grasp.linear() = rot;
-  out.table_from_grasp.translation() = origin;
-  out.scale_x = sx;
-  out.cell_size = cell;
-
-  // Grid bounds: the search box (table frame, z in [0, zmax]) seen in the scaled grasp frame.
-  Eigen::Vector2d glo(1e30, 1e30), ghi(-1e30, -1e30);
-  for (int k = 0; k < 8; ++k) {
-    const Eigen::Vector3d corner(prep.center.x() + ((k & 1) ? 0.5 : -0.5) * prep.size.x(),
-                                 prep.center.y() + ((k & 2) ? 0.5 : -0.5) * prep.size.y(),
-                                 (k & 4) ? prep.zmax : 0.0);
-    Eigen::Vector3d g = rot.transpose() * (corner - origin);
-    g.x() *= sx;
-    glo = glo.cwiseMin(g.head<2>());
-    ghi = ghi.cwiseMax(g.head<2>());
-  }
-  const int c_lo = static_cast<int>(std::floor(glo.x() / cell)) - half - 1;
-  const int c_hi = static_cast<int>(std::ceil(ghi.x() / cell)) + half + 1;
-  const int r_lo = static_cast<int>(std::floor(glo.y() / cell)) - half - 1;
-  const int r_hi = static_cast<int>(std::ceil(ghi.y() / cell)) + half + 1;
-  const int cols = c_hi - c_lo, rows = r_hi - r_lo;
-  out.origin_x = c_lo * cell;
-  out.origin_y = r_lo * cell;
-
-  HeightGrid::Parameters gp;
-  gp.cell_size = cell;
-  HeightGrid grid(rows, cols, out.origin_x, out.origin_y, gp);
-  const Eigen::Matrix3f rt = rot.transpose().cast<float>();
-  const Eigen::Vector3f of = origin.cast<float>();
-  for (const auto& p : prep.points) {
-    Eigen::Vector3f g = rt * (p - of);
-    grid.addPoint(g.x() * sx, g.y(), g.z());
-  }
-  std::vector<unsigned char> occ(static_cast<std::size_t>(rows) * cols);
-  float zmin = std::numeric_limits<float>::infinity();
-  for (int r = 0; r < rows; ++r)
-    for (int c = 0; c < cols; ++c) {
-      const bool o = grid.occupied(r, c);
-      occ[static_cast<std::size_t>(r) * cols + c] = o;
-      if (o) zmin = std::min(zmin, grid.at(r, c));
-    }
-  // Tilted grids have no table at z = 0: heights are taken relative to the lowest cell.
-  out.z_shift = (h.tilt == 0.0 || !std::isfinite(zmin)) ? 0.0 : zmin;
-  grid.finalize(static_cast<float>(out.z_shift));
-  out.heights = grid.heights().array() - static_cast<float>(out.z_shift);
-  AccumulatedGrid ah(out.heights);
+  WindowGridParameters wp;
+  wp.cell_size = params_.cell_size;
+  wp.window = features_.window();
+  wp.min_center_height = params_.min_center_height;
+  out.grid = buildWindowGrid(prep.points, prep.area, h, wp);
+  const WindowGrid& grid = out.grid;
+  const int rows = grid.rows(), cols = grid.cols();
+  const int half = wp.window / 2;
   if (cpu_ms) (*cpu_ms)["grid"] += msSince(t0);
 
-  // Candidate windows: corner (r, c) is the window centre; the window spans rows r-half ..
-  // r+half-1 and cols c-half .. c+half-1.
   t0 = Clock::now();
-  std::vector<int> rows0, cols0;
-  std::vector<Eigen::Vector3d> centers;  // table frame
-  auto centerOf = [&](int r, int c, Eigen::Vector3d& center) {
-    float top = -std::numeric_limits<float>::infinity();
-    for (int rr = r - 1; rr <= r; ++rr)
-      for (int cc = c - 1; cc <= c; ++cc)
-        if (occ[static_cast<std::size_t>(rr) * cols + cc])
-          top = std::max(top, grid.heights()(rr, cc));
-    if (!std::isfinite(top)) return false;
-    const Eigen::Vector3d g((out.origin_x + c * cell) / sx, out.origin_y + r * cell, top);
-    center = origin + rot * g;
-    return true;
-  };
-  for (int r = half; r <= rows - half; ++r) {
-    for (int c = half; c <= cols - half; ++c) {
-      Eigen::Vector3d p;
-      if (!centerOf(r, c, p)) continue;
-      if (p.z() < params_.min_center_height) continue;
-      if (std::abs(p.x() - prep.center.x()) > 0.5 * prep.size.x() ||
-          std::abs(p.y() - prep.center.y()) > 0.5 * prep.size.y())
-        continue;
-      rows0.push_back(r - half);
-      cols0.push_back(c - half);
-      centers.push_back(p);
-    }
-  }
-  const std::size_t n = rows0.size();
+  const std::size_t n = grid.windows.size();
   out.windows_classified = static_cast<int>(n);
   out.decision.setConstant(rows + 1, cols + 1, std::numeric_limits<float>::quiet_NaN());
   IndicatorGrid indicator = IndicatorGrid::Zero(rows + 1, cols + 1);
   IndicatorGrid margin = IndicatorGrid::Zero(rows + 1, cols + 1);
   if (n > 0) {
     FeatureMatrix x(static_cast<Eigen::Index>(n), features_.size());
-    features_.evaluateBatch(ah, rows0, cols0, x);
+    for (std::size_t i = 0; i < n; ++i)
+      features_.evaluate(grid.accumulated, grid.windows[i].row0, grid.windows[i].col0,
+                         x.row(static_cast<Eigen::Index>(i)).data());
     if (cpu_ms) (*cpu_ms)["features"] += msSince(t0);
     t0 = Clock::now();
     Eigen::VectorXd dec;
     classifier_->decide(x, dec);
     for (std::size_t i = 0; i < n; ++i) {
-      const int r = rows0[i] + half, c = cols0[i] + half;
+      const int r = grid.windows[i].row0 + half, c = grid.windows[i].col0 + half;
       const float d = static_cast<float>(dec[static_cast<Eigen::Index>(i)]);
       out.decision(r, c) = d;
       if (d > 0.0f) {
@@ -306,7 +232,9 @@ HypothesisGrids GraspDetector::run(const Prepared& prep, const Hypothesis& h,
   weightValues(indicator, margin, kernel_, weighted_margin);
   const float total = kernel_.total();
   std::vector<unsigned char> mask(static_cast<std::size_t>(rows + 1) * (cols + 1), 1);
-  const double rad_cells = params_.suppression_radius / cell;
+  const double rad_cells = params_.suppression_radius / params_.cell_size;
+  const double sx = grid.scale_x;
+  const Eigen::Matrix3d rot = grid.table_from_grasp.linear();
   const Eigen::Vector3d approach = rot * Eigen::Vector3d(0, 0, -1);
   const Eigen::Vector3d closing = rot * Eigen::Vector3d(1, 0, 0);
   const double opening = h.width_fraction * params_.max_opening_width;
@@ -316,7 +244,7 @@ HypothesisGrids GraspDetector::run(const Prepared& prep, const Hypothesis& h,
     Grasp g;
     const double m = weighted_margin(best.row, best.col) / total;
     g.score = out.evaluation(best.row, best.col) + m / (1.0 + m);
-    centerOf(best.row, best.col, g.center);
+    grid.cornerCenter(best.row, best.col, g.center);
     g.approach = approach;
     g.closing = closing;
     g.roll = h.roll;
@@ -353,8 +281,8 @@ DetectionResult GraspDetector::detect(const pcl::PointCloud<pcl::PointXYZ>& clou
   DetectionResult result;
   const Prepared prep = prepare(cloud);
   result.table_from_input = prep.table_from_input;
-  result.search_center = prep.center;
-  result.search_size = prep.size;
+  result.search_center = prep.area.center;
+  result.search_size = prep.area.size;
   const double prepare_ms = msSince(start);
 
   const std::vector<Hypothesis> hyps = hypotheses();

@@ -1,9 +1,7 @@
 #include "haf_grasp/core/table_frame.hpp"
 
-#include <pcl/ModelCoefficients.h>
-#include <pcl/sample_consensus/method_types.h>
-#include <pcl/sample_consensus/model_types.h>
-#include <pcl/segmentation/sac_segmentation.h>
+#include <pcl/sample_consensus/ransac.h>
+#include <pcl/sample_consensus/sac_model_plane.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -18,23 +16,31 @@ TableFit fitTable(const pcl::PointCloud<pcl::PointXYZ>& cloud, const TableFitPar
     if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) finite->push_back(p);
   if (finite->size() < 3) return fit;
 
+  // Plain RANSAC from pcl_sample_consensus (pcl_segmentation would drag in pcl_ml, which
+  // carries its own incompatible copy of libsvm's symbols).
   std::srand(params.seed);  // PCL's RANSAC draws samples with rand()
-  pcl::SACSegmentation<pcl::PointXYZ> seg;
-  seg.setOptimizeCoefficients(true);
-  seg.setModelType(pcl::SACMODEL_PLANE);
-  seg.setMethodType(pcl::SAC_RANSAC);
-  seg.setDistanceThreshold(params.distance_threshold);
-  seg.setMaxIterations(params.max_iterations);
-  seg.setInputCloud(finite);
-  pcl::PointIndices inliers;
-  pcl::ModelCoefficients coeff;
-  seg.segment(inliers, coeff);
-  if (coeff.values.size() != 4 ||
-      inliers.indices.size() < params.min_inlier_fraction * static_cast<double>(finite->size()))
+  pcl::SampleConsensusModelPlane<pcl::PointXYZ>::Ptr model(
+      new pcl::SampleConsensusModelPlane<pcl::PointXYZ>(finite));
+  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, params.distance_threshold);
+  ransac.setMaxIterations(params.max_iterations);
+  if (!ransac.computeModel()) return fit;
+  pcl::Indices inlier_idx;
+  ransac.getInliers(inlier_idx);
+  Eigen::VectorXf coeff;
+  ransac.getModelCoefficients(coeff);
+  if (inlier_idx.size() >= 3) {
+    Eigen::VectorXf refined;
+    model->optimizeModelCoefficients(inlier_idx, coeff, refined);
+    if (refined.size() == 4 && refined.allFinite()) {
+      coeff = refined;
+      model->selectWithinDistance(coeff, params.distance_threshold, inlier_idx);
+    }
+  }
+  if (coeff.size() != 4 ||
+      inlier_idx.size() < params.min_inlier_fraction * static_cast<double>(finite->size()))
     return fit;
-
-  Eigen::Vector3d n(coeff.values[0], coeff.values[1], coeff.values[2]);
-  double d = coeff.values[3];
+  Eigen::Vector3d n(coeff[0], coeff[1], coeff[2]);
+  double d = coeff[3];
   const double norm = n.norm();
   if (!(norm > 0.0)) return fit;
   n /= norm;
@@ -47,8 +53,9 @@ TableFit fitTable(const pcl::PointCloud<pcl::PointXYZ>& cloud, const TableFitPar
     d = -d;
   }
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (int i : inliers.indices) centroid += finite->points[static_cast<std::size_t>(i)].getVector3fMap().cast<double>();
-  centroid /= static_cast<double>(inliers.indices.size());
+  for (const auto i : inlier_idx)
+    centroid += finite->points[static_cast<std::size_t>(i)].getVector3fMap().cast<double>();
+  centroid /= static_cast<double>(inlier_idx.size());
   const Eigen::Vector3d origin = centroid - (n.dot(centroid) + d) * n;
 
   Eigen::Vector3d x = Eigen::Vector3d::UnitX() - n.x() * n;
@@ -66,7 +73,7 @@ TableFit fitTable(const pcl::PointCloud<pcl::PointXYZ>& cloud, const TableFitPar
   fit.found = true;
   fit.table_from_input = input_from_table.inverse();
   fit.plane << n, d;
-  fit.inliers = inliers.indices.size();
+  fit.inliers = inlier_idx.size();
   return fit;
 }
 

@@ -9,6 +9,7 @@
 #include "haf_grasp/core/table_frame.hpp"
 #include "haf_grasp/core/types.hpp"
 #include "haf_grasp/core/weighting.hpp"
+#include "haf_grasp/core/window_grid.hpp"
 
 #include <Eigen/Geometry>
 #include <pcl/point_cloud.h>
@@ -65,19 +66,9 @@ struct DetectorParameters {
   void validate() const;
 };
 
-/// One (roll, tilt, width) hypothesis of the search.
-struct Hypothesis {
-  double roll = 0.0, tilt = 0.0, width_fraction = 1.0;
-};
-
 /// Everything computed for one hypothesis (kept for pictures and diagnostics).
 struct HypothesisGrids {
-  Hypothesis hypothesis;
-  Eigen::Isometry3d table_from_grasp = Eigen::Isometry3d::Identity();  ///< grasp frame (unscaled)
-  double scale_x = 1.0;        ///< grid x = grasp-frame x * scale_x
-  double origin_x = 0.0, origin_y = 0.0, cell_size = 0.01;  ///< grid geometry (scaled frame)
-  double z_shift = 0.0;        ///< subtracted from grasp-frame z before features
-  GridMatrix heights;          ///< cells, rows x cols (after z_shift)
+  WindowGrid grid;             ///< heights and candidate windows
   IndicatorGrid decision;      ///< SVM decision per window centre (corner grid, NaN = skipped)
   IndicatorGrid evaluation;    ///< eq. 5 value per corner (rows+1 x cols+1)
   std::vector<Grasp> picks;    ///< best first, in the TABLE frame

@@ -1,0 +1,31 @@
+// Candidate feature generation and F-score selection (section 5.3, eq. 6).
+#pragma once
+
+#include "haf_grasp/core/classifier.hpp"
+#include "haf_grasp/core/features.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace haf_grasp {
+namespace training {
+
+struct CandidateParameters {
+  int window = 14;          ///< [cells]
+  int count = 4000;         ///< distinct candidates to generate (HAF + SHAF)
+  double shaf_fraction = 0.3;  ///< share of SHAF candidates
+};
+
+/// Seeded generator of distinct HAF candidates (2, 3 and 4 nested or side-by-side regions
+/// with weights) and SHAF candidates (three disjoint equal regions along the closing axis).
+std::vector<Feature> generateCandidates(const CandidateParameters& params, std::uint64_t seed);
+
+/// F-score (eq. 6) of every column of `x` for labels `y` (+1 / -1). Columns with zero
+/// within-class variance get 0 unless their class means differ (then a large finite value).
+std::vector<double> fScores(const FeatureMatrix& x, const std::vector<int>& y);
+
+/// Indices of the `k` largest scores, best first (ties: lower index first).
+std::vector<int> topK(const std::vector<double>& scores, int k);
+
+}  // namespace training
+}  // namespace haf_grasp

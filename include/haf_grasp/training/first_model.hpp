@@ -1,0 +1,79 @@
+// The first model's pipeline: synthetic primitive scenes -> detector-identical windows ->
+// geometric labels -> candidate features -> F-score selection -> libsvm (RBF, CV grid).
+#pragma once
+
+#include "haf_grasp/core/classifier.hpp"
+#include "haf_grasp/core/features.hpp"
+#include "haf_grasp/core/window_grid.hpp"
+#include "haf_grasp/training/feature_selection.hpp"
+#include "haf_grasp/training/label_rule.hpp"
+#include "haf_grasp/training/synthetic_scene.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace haf_grasp {
+namespace training {
+
+/// Labelled windows: heights of W x W cells (row-major, metres), label +1 / -1.
+struct Dataset {
+  int window = 14;
+  std::vector<float> heights;
+  std::vector<int> labels;
+  std::size_t size() const { return labels.size(); }
+  int positives() const;
+  void append(const Dataset& other);
+};
+
+struct DatasetParameters {
+  int scenes = 200;
+  int rolls = 12;                   ///< closing directions per scene (0..180 deg)
+  int max_per_class_per_view = 6;   ///< windows kept per class per (scene, roll)
+  int threads = 0;                  ///< 0 = hardware concurrency
+  WindowGridParameters grid;
+  SceneParameters scene;
+  SensorParameters sensor;
+  GeometricRule::Parameters rule;
+};
+
+/// Scenes seeded seed, seed+1, ...; the result does not depend on the thread count.
+/// Classes are balanced (the larger one is subsampled).
+Dataset generateDataset(std::uint64_t seed, const DatasetParameters& params);
+
+/// Feature matrix of every window of `data`.
+FeatureMatrix computeFeatures(const Dataset& data, const FeatureSet& features);
+
+struct TrainParameters {
+  std::vector<double> c_grid{1, 4, 16, 64};
+  std::vector<double> gamma_factors{0.25, 0.5, 1, 2};  ///< gamma = factor / feature count
+  int folds = 3;
+  int cv_examples = 3000;   ///< examples used for the grid search
+  int max_train = 6000;     ///< examples used for the final model
+  std::uint64_t seed = 1;
+};
+
+struct TrainReport {
+  double c = 0, gamma = 0, cv_accuracy = 0;
+  int support_vectors = 0, train_examples = 0;
+};
+
+/// Scales (range [-1, 1]), grid-searches C and gamma by k-fold CV, trains the final model and
+/// writes model_path and range_path. @throw std::runtime_error on failure.
+TrainReport trainSvm(const FeatureMatrix& x, const std::vector<int>& y, const TrainParameters& p,
+                     const std::string& model_path, const std::string& range_path);
+
+struct Metrics {
+  int tp = 0, fp = 0, tn = 0, fn = 0;
+  double accuracy() const { return (tp + tn) / std::max(1.0, double(tp + fp + tn + fn)); }
+  double precision() const { return tp / std::max(1.0, double(tp + fp)); }
+  double recall() const { return tp / std::max(1.0, double(tp + fn)); }
+  double f1() const {
+    const double p = precision(), r = recall();
+    return p + r > 0 ? 2 * p * r / (p + r) : 0.0;
+  }
+};
+Metrics evaluate(const Classifier& c, const FeatureMatrix& x, const std::vector<int>& y);
+
+}  // namespace training
+}  // namespace haf_grasp

@@ -1,0 +1,184 @@
+// haf_train: builds grasp classifiers from data the project generates itself.
+//
+//   haf_train first-model --out DIR [--seed S] [--train-scenes N] [--test-scenes N]
+//                         [--candidates N] [--features K] [--threads N]
+//   haf_train demo-scene --out FILE.pcd [--seed S]
+//
+// Exit codes: 0 ok, 2 bad arguments, 3 cannot write output, 1 anything else.
+#include "haf_grasp/core/classifier.hpp"
+#include "haf_grasp/io/cloud_io.hpp"
+#include "haf_grasp/training/first_model.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace haf_grasp;
+using namespace haf_grasp::training;
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+long parseInt(const std::string& flag, const std::string& v, long lo, long hi) {
+  std::size_t used = 0;
+  long x = 0;
+  try {
+    x = std::stol(v, &used);
+  } catch (...) {
+    used = 0;
+  }
+  if (used != v.size() || x < lo || x > hi)
+    throw UsageError(flag + " expects an integer in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "], got '" + v + "'");
+  return x;
+}
+
+int firstModel(const std::vector<std::string>& args, const std::string& command_line) {
+  std::string out;
+  std::uint64_t seed = 1;
+  int train_scenes = 240, test_scenes = 60, candidates = 3000, top = 80, threads = 0;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    auto value = [&]() {
+      if (i + 1 >= args.size()) throw UsageError(args[i] + " needs a value");
+      return args[++i];
+    };
+    const std::string& a = args[i];
+    if (a == "--out") out = value();
+    else if (a == "--seed") seed = static_cast<std::uint64_t>(parseInt(a, value(), 0, 1L << 40));
+    else if (a == "--train-scenes") train_scenes = static_cast<int>(parseInt(a, value(), 2, 100000));
+    else if (a == "--test-scenes") test_scenes = static_cast<int>(parseInt(a, value(), 2, 100000));
+    else if (a == "--candidates") candidates = static_cast<int>(parseInt(a, value(), 2, 200000));
+    else if (a == "--features") top = static_cast<int>(parseInt(a, value(), 1, 5000));
+    else if (a == "--threads") threads = static_cast<int>(parseInt(a, value(), 0, 256));
+    else throw UsageError("unknown option '" + a + "'");
+  }
+  if (out.empty()) throw UsageError("--out DIR is required");
+  std::filesystem::create_directories(out);
+  const auto t0 = std::chrono::steady_clock::now();
+
+  DatasetParameters dp;
+  dp.threads = threads;
+  dp.scenes = train_scenes;
+  std::cerr << "haf_train: generating " << train_scenes << " training scenes\n";
+  const Dataset train = generateDataset(seed, dp);
+  dp.scenes = test_scenes;
+  std::cerr << "haf_train: generating " << test_scenes << " test scenes (other seeds)\n";
+  const Dataset test = generateDataset(seed + 1000003, dp);
+  if (train.positives() < 10 || test.positives() < 10)
+    throw std::runtime_error("too few positive examples; use more scenes");
+
+  CandidateParameters cp;
+  cp.count = candidates;
+  const std::vector<Feature> cand = generateCandidates(cp, seed);
+  std::cerr << "haf_train: " << cand.size() << " candidates, F-score on " << train.size()
+            << " examples\n";
+  const FeatureSet cand_set(cp.window, cand);
+  const FeatureMatrix xc = computeFeatures(train, cand_set);
+  const std::vector<double> f = fScores(xc, train.labels);
+  const std::vector<int> best = topK(f, top);
+  std::vector<Feature> chosen;
+  for (int i : best) chosen.push_back(cand[static_cast<std::size_t>(i)]);
+  const FeatureSet selected(cp.window, chosen);
+  const ModelFiles files = ModelFiles::inFolder(out);
+  selected.save(files.features);
+
+  const FeatureMatrix x = xc(Eigen::all, best);
+  TrainParameters tp;
+  tp.seed = seed;
+  std::cerr << "haf_train: training RBF SVM on " << x.rows() << " x " << x.cols() << "\n";
+  const TrainReport rep = trainSvm(x, train.labels, tp, files.model, files.range);
+
+  const SvmClassifier svm(files.model, files.range, selected.size());
+  const Metrics m = evaluate(svm, computeFeatures(test, selected), test.labels);
+  const double minutes =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 60.0;
+  int n_shaf = 0;
+  for (const auto& ft : chosen) n_shaf += ft.type == Feature::Type::kShaf;
+
+  std::ofstream man(out + "/MANIFEST.md");
+  man << std::fixed << std::setprecision(4);
+  man << "# First HAF/SHAF model (synthetic primitives, geometric labels)\n\n"
+      << "Produced by:\n\n```\n" << command_line << "\n```\n\n"
+      << "| item | value |\n|---|---|\n"
+      << "| seed | " << seed << " |\n"
+      << "| training scenes / windows (balanced) | " << train_scenes << " / " << train.size()
+      << " (" << train.positives() << " positive) |\n"
+      << "| test scenes (seeds " << seed + 1000003 << "..) / windows | " << test_scenes << " / "
+      << test.size() << " (" << test.positives() << " positive) |\n"
+      << "| candidate features | " << cand.size() << " |\n"
+      << "| selected features (top F-score) | " << selected.size() << " (" << n_shaf
+      << " SHAF), F-score range " << f[static_cast<std::size_t>(best.back())] << " .. "
+      << f[static_cast<std::size_t>(best.front())] << " |\n"
+      << "| SVM | C-SVC, RBF, C = " << rep.c << ", gamma = " << rep.gamma << " |\n"
+      << "| " << tp.folds << "-fold CV accuracy (grid search, " << tp.cv_examples
+      << " examples) | " << rep.cv_accuracy << " |\n"
+      << "| training examples / support vectors | " << rep.train_examples << " / "
+      << rep.support_vectors << " |\n"
+      << "| test accuracy / precision / recall / F1 | " << m.accuracy() << " / " << m.precision()
+      << " / " << m.recall() << " / " << m.f1() << " |\n"
+      << "| wall time | " << std::setprecision(1) << minutes << " min |\n\n"
+      << "Labels come from `training::GeometricRule` (src/training/label_rule.cpp): a parallel "
+         "gripper of 10 cm opening descending until its fingers or palm touch, closing until "
+         "contact; positive if both fingers touch the object under the centre at least 1.2 cm "
+         "below its top, the contacts are within 2.5 cm of centred and the contact faces are "
+         "within 12 deg of perpendicular to the closing axis.\n";
+  if (!man) throw std::runtime_error(out + "/MANIFEST.md: cannot write");
+  std::cout << "test accuracy " << m.accuracy() << ", " << rep.support_vectors
+            << " support vectors, written to " << out << "\n";
+  return 0;
+}
+
+int demoScene(const std::vector<std::string>& args) {
+  std::string out;
+  std::uint64_t seed = 7;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (i + 1 >= args.size()) throw UsageError(args[i] + " needs a value");
+    if (args[i] == "--out") out = args[++i];
+    else if (args[i] == "--seed") {
+      const std::string flag = args[i];
+      seed = static_cast<std::uint64_t>(parseInt(flag, args[++i], 0, 1L << 40));
+    }
+    else throw UsageError("unknown option '" + args[i] + "'");
+  }
+  if (out.empty()) throw UsageError("--out FILE.pcd is required");
+  SceneParameters sp;
+  sp.min_objects = 4;
+  sp.max_objects = 6;
+  const SyntheticScene scene = generateScene(seed, sp);
+  std::mt19937_64 rng(seed);
+  SensorParameters sensor;
+  sensor.table_keep = 1.0;
+  saveCloud(out, sampleCloud(scene, sensor, rng));
+  std::cout << "wrote " << out << " (" << scene.objects.size() << " objects, seed " << seed << ")\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  std::string command_line = "haf_train";
+  for (const auto& a : args) command_line += " " + a;
+  try {
+    if (args.empty()) throw UsageError("usage: haf_train first-model|demo-scene --out PATH [options]");
+    const std::string cmd = args.front();
+    args.erase(args.begin());
+    if (cmd == "first-model") return firstModel(args, command_line);
+    if (cmd == "demo-scene") return demoScene(args);
+    throw UsageError("unknown command '" + cmd + "' (first-model, demo-scene)");
+  } catch (const UsageError& e) {
+    std::cerr << "haf_train: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "haf_train: " << e.what() << "\n";
+    return 1;
+  }
+}
