@@ -3,6 +3,7 @@
 #include "haf_grasp/sim/error.hpp"
 #include "haf_grasp/sim/physics.hpp"
 
+#include <BulletCollision/NarrowPhaseCollision/btGjkEpa2.h>
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
@@ -14,20 +15,39 @@ namespace sim {
 
 namespace {
 
-struct DeepestContact : btCollisionWorld::ContactResultCallback {
-  const btCollisionObject* self = nullptr;
+/// Deepest penetration [m] (>= 0) of @p probe at @p pose into any body of @p world.
+/// Bullet's contactTest() misses deep overlaps between convex hulls, so every convex
+/// (child) shape is tested directly with GJK-EPA after an AABB check.
+double deepestPenetration(btCollisionWorld& world, const btConvexShape& probe, const btTransform& pose, int* other) {
+  btVector3 pmin, pmax;
+  probe.getAabb(pose, pmin, pmax);
   double deepest = 0.0;
-  int other = 0;
-  btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, int, int,
-                           const btCollisionObjectWrapper* w1, int, int) override {
-    if (cp.getDistance() < deepest) {
-      deepest = cp.getDistance();
-      const btCollisionObject* a = w0->getCollisionObject();
-      other = (a == self ? w1->getCollisionObject() : a)->getUserIndex();
+  auto test = [&](const btCollisionShape* shape, const btTransform& t, int index) {
+    if (!shape->isConvex()) return;
+    btVector3 smin, smax;
+    shape->getAabb(t, smin, smax);
+    if (!TestAabbAgainstAabb2(pmin, pmax, smin, smax)) return;
+    btGjkEpaSolver2::sResults res;
+    if (btGjkEpaSolver2::Penetration(&probe, pose, static_cast<const btConvexShape*>(shape), t, btVector3(0, 0, 1), res) &&
+        -res.distance > deepest) {
+      deepest = -res.distance;
+      *other = index;
     }
-    return 0;
+  };
+  const auto& objects = world.getCollisionObjectArray();
+  for (int i = 0; i < objects.size(); ++i) {
+    const btCollisionObject* obj = objects[i];
+    const btCollisionShape* shape = obj->getCollisionShape();
+    if (shape->isCompound()) {
+      const auto* compound = static_cast<const btCompoundShape*>(shape);
+      for (int c = 0; c < compound->getNumChildShapes(); ++c)
+        test(compound->getChildShape(c), obj->getWorldTransform() * compound->getChildTransform(c), obj->getUserIndex());
+    } else {
+      test(shape, obj->getWorldTransform(), obj->getUserIndex());
+    }
   }
-};
+  return deepest;
+}
 
 std::string bodyName(int index) {
   if (index == kBodyTable) return "table";
@@ -76,38 +96,42 @@ JudgeResult GraspJudge::judge(const Scene& scene, const Grasp& grasp) const {
   const Eigen::Vector3d finger_centre[2] = {{-finger_offset, 0, -g.finger_depth / 2}, {finger_offset, 0, -g.finger_depth / 2}};
   auto box = [](const Eigen::Vector3d& h) {
     auto shape = std::make_unique<btBoxShape>(btVector3(h.x(), h.y(), h.z()));
-    shape->setMargin(0.0005);
+    shape->setMargin(std::min(0.001, 0.4 * h.minCoeff()));  // inside the box (btBoxShape convention)
+    shape->initializePolyhedralFeatures();
     return shape;
   };
 
   JudgeResult result;
   PhysicsParameters pp;
   pp.time_step = params_.time_step;
+  pp.solver_iterations = params_.solver_iterations;
 
   // 1. Kinematic sweep of the open gripper against the static scene.
   {
     PhysicsWorld world(scene, pp, /*dynamic_objects=*/false);
-    btCompoundShape open_shape;
+    // The open gripper as three boxes in the gripper frame.
     std::vector<std::unique_ptr<btBoxShape>> parts;
-    auto addPart = [&](const Eigen::Vector3d& half, const Eigen::Vector3d& centre) {
-      parts.push_back(box(half));
-      btTransform t;
-      t.setIdentity();
-      t.setOrigin(btVector3(centre.x(), centre.y(), centre.z()));
-      open_shape.addChildShape(t, parts.back().get());
-    };
-    addPart(finger_half, finger_centre[0]);
-    addPart(finger_half, finger_centre[1]);
-    addPart(palm_half, palm_centre);
-    btCollisionObject probe;
-    probe.setCollisionShape(&open_shape);
+    std::vector<Eigen::Vector3d> centres;
+    parts.push_back(box(finger_half));
+    centres.push_back(finger_centre[0]);
+    parts.push_back(box(finger_half));
+    centres.push_back(finger_centre[1]);
+    parts.push_back(box(palm_half));
+    centres.push_back(palm_centre);
     auto penetration = [&](double d, int* other) {
-      probe.setWorldTransform(toBullet(gripperPose(d)));
-      DeepestContact cb;
-      cb.self = &probe;
-      world.world().contactTest(&probe, cb);
-      *other = cb.other;
-      return -cb.deepest;
+      const Eigen::Isometry3d pose = gripperPose(d);
+      double deepest = 0.0;
+      for (std::size_t p = 0; p < parts.size(); ++p) {
+        Eigen::Isometry3d part_pose = pose;
+        part_pose.translation() = pose * centres[p];
+        int hit = 0;
+        const double depth = deepestPenetration(world.world(), *parts[p], toBullet(part_pose), &hit);
+        if (depth > deepest) {
+          deepest = depth;
+          *other = hit;
+        }
+      }
+      return deepest;
     };
     const int approach_steps = static_cast<int>(std::ceil(params_.pregrasp_distance / params_.sweep_step));
     for (int i = 0; i <= approach_steps; ++i) {

@@ -1,9 +1,16 @@
 #include "haf_grasp/sim/physics.hpp"
 
+#include <algorithm>
+
+#include <LinearMath/btConvexHullComputer.h>
 #include <btBulletDynamicsCommon.h>
 
 namespace haf_grasp {
 namespace sim {
+
+namespace {
+constexpr int kMaxPolyhedralVertices = 40;
+}  // namespace
 
 btTransform toBullet(const Eigen::Isometry3d& pose) {
   const Eigen::Matrix3d r = pose.rotation();
@@ -26,12 +33,28 @@ Eigen::Isometry3d fromBullet(const btTransform& t) {
 
 std::unique_ptr<btCollisionShape> makeObjectShape(const ObjectModel& model, double margin,
                                                   std::vector<std::unique_ptr<btCollisionShape>>& children) {
+  // Bullet's GJK is unreliable for penetrations deeper than the shapes' margins, and a 1 mm
+  // margin is shallower than one simulation step of a closing finger. So each hull is shrunk
+  // by up to `margin` (clamped for thin parts) and inflated back by the same margin: the
+  // geometry is unchanged up to rounded edges, and contacts stay within the margins.
   auto compound = std::make_unique<btCompoundShape>(true, static_cast<int>(model.convex_parts.size()));
   for (const auto& part : model.convex_parts) {
+    std::vector<double> coords;
+    for (const auto& v : part) coords.insert(coords.end(), {v.x(), v.y(), v.z()});
+    btConvexHullComputer computer;
+    const double shrink = computer.compute(coords.data(), 3 * sizeof(double), static_cast<int>(part.size()), margin, 0.3);
     auto hull = std::make_unique<btConvexHullShape>();
-    for (const auto& v : part) hull->addPoint(btVector3(v.x(), v.y(), v.z()), false);
+    if (shrink > 1e-5 && computer.vertices.size() >= 4) {
+      for (int i = 0; i < computer.vertices.size(); ++i) hull->addPoint(computer.vertices[i], false);
+      hull->setMargin(shrink);
+    } else {
+      for (const auto& v : part) hull->addPoint(btVector3(v.x(), v.y(), v.z()), false);
+      hull->setMargin(0.0005);
+    }
     hull->recalcLocalAabb();
-    hull->setMargin(margin);
+    // Face contacts by clipping (stable under a squeeze) for simple hulls; the separating-axis
+    // test is quadratic in the edges, so detailed hulls (spheres, scanned meshes) keep GJK.
+    if (hull->getNumPoints() <= kMaxPolyhedralVertices) hull->initializePolyhedralFeatures();
     btTransform identity;
     identity.setIdentity();
     compound->addChildShape(identity, hull.get());
@@ -51,20 +74,25 @@ PhysicsWorld::PhysicsWorld(const Scene& scene, const PhysicsParameters& params, 
   world_->getSolverInfo().m_numIterations = params.solver_iterations;
   // Deterministic solver order (no random shuffling of constraints).
   world_->getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
+  // Separating-axis test + polygon clipping for polyhedra: whole contact patches instead of
+  // GJK's one point per step, which lets squeezed boxes rock and slip.
+  world_->getDispatchInfo().m_enableSatConvex = true;
 
   const double table_thickness = 0.05;
   Eigen::Isometry3d table_pose = Eigen::Isometry3d::Identity();
   table_pose.translation() = Eigen::Vector3d(0, 0, -table_thickness / 2);
-  btRigidBody* table = addBody(std::make_unique<btBoxShape>(btVector3(scene.table_half_size, scene.table_half_size,
-                                                                      table_thickness / 2)),
-                               0.0, table_pose);
+  auto table_shape = std::make_unique<btBoxShape>(btVector3(scene.table_half_size, scene.table_half_size, table_thickness / 2));
+  table_shape->setMargin(0.004);  // Bullet's default 4 cm would exceed the half thickness
+  table_shape->initializePolyhedralFeatures();
+  btRigidBody* table = addBody(std::move(table_shape), 0.0, table_pose);
   table->setFriction(params.table_friction);
   table->setUserIndex(kBodyTable);
-  table->setRollingFriction(0.01);
-  table->setSpinningFriction(0.01);
   for (const auto& obstacle : scene.obstacles) {
     const auto& h = obstacle.half_extents;
-    btRigidBody* body = addBody(std::make_unique<btBoxShape>(btVector3(h.x(), h.y(), h.z())), 0.0, obstacle.pose);
+    auto shape = std::make_unique<btBoxShape>(btVector3(h.x(), h.y(), h.z()));
+    shape->setMargin(std::min(0.004, 0.5 * h.minCoeff()));
+    shape->initializePolyhedralFeatures();
+    btRigidBody* body = addBody(std::move(shape), 0.0, obstacle.pose);
     body->setFriction(params.table_friction);
     body->setUserIndex(kBodyObstacle);
   }
@@ -73,9 +101,13 @@ PhysicsWorld::PhysicsWorld(const Scene& scene, const PhysicsParameters& params, 
                                 dynamic_objects ? object.model->mass : 0.0, object.pose);
     body->setFriction(params.object_friction);
     body->setUserIndex(object.id);
-    body->setRollingFriction(0.01);
-    body->setSpinningFriction(0.01);
-    body->setDamping(0.05, 0.1);
+    // Rolling friction is a length (torque = coefficient x normal force): large values hold
+    // boxes balanced on an edge; this one only stops spheres and cylinders from rolling away.
+    body->setRollingFriction(0.002);
+    body->setSpinningFriction(0.002);
+    body->setDamping(0.05, 0.2);
+    // Bullet's default sleeping thresholds (0.8 m/s, 1 rad/s) freeze slowly toppling objects.
+    body->setSleepingThresholds(0.005, 0.02);
     objects_.push_back(body);
   }
 }

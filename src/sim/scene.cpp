@@ -166,11 +166,13 @@ int settleScene(Scene& scene, const SceneParameters& params) {
   PhysicsWorld world(scene, pp);
   const int chunk = std::max(1, static_cast<int>(std::lround(0.1 / params.time_step)));
   const int max_steps = static_cast<int>(std::lround(params.max_settle_time / params.time_step));
-  int steps = 0;
+  int steps = 0, quiet = 0;
   while (true) {
     world.step(chunk);
     steps += chunk;
-    if (steps >= 2 * chunk && world.atRest(params.rest_linear_speed, params.rest_angular_speed)) break;
+    // At rest for three checks in a row: a single slow sample can be the top of a bounce.
+    quiet = world.atRest(params.rest_linear_speed, params.rest_angular_speed) ? quiet + 1 : 0;
+    if (quiet >= 3) break;
     if (steps >= max_steps)
       throw SimError(SimErrorCode::kUnsettleable, "scene (seed " + std::to_string(scene.seed) + ") did not come to rest within " +
                                                       std::to_string(params.max_settle_time) + " s of simulated time");

@@ -32,7 +32,7 @@ struct PhysicsParameters {
   double gravity = 9.81;           ///< [m/s^2]
   double object_friction = 0.6;    ///< Coulomb coefficient (Bullet multiplies the two bodies')
   double table_friction = 0.6;
-  double collision_margin = 0.001; ///< [m] convex-hull margin (Bullet's default 4 cm is far too big)
+  double collision_margin = 0.001; ///< [m] convex-hull margin, taken inside the hull (see makeObjectShape)
 };
 
 class PhysicsWorld {
@@ -72,7 +72,8 @@ class PhysicsWorld {
   std::vector<std::unique_ptr<btTypedConstraint>> constraints_;
 };
 
-/// Collision shape of a model: a compound of its convex parts with a small margin.
+/// Collision shape of a model: a compound of its convex parts, each shrunk by up to
+/// @p margin [m] and given that margin, so the surface stays where the mesh is.
 std::unique_ptr<btCollisionShape> makeObjectShape(const ObjectModel& model, double margin,
                                                   std::vector<std::unique_ptr<btCollisionShape>>& children);
 

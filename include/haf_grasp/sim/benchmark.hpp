@@ -1,0 +1,83 @@
+// Clutter-removal benchmark (IJRR 2015 sections 8.2, 8.3, 8.5): render -> detect -> judge ->
+// remove the grasped object -> repeat until the table is clear, no grasp is found, or two
+// consecutive failures. Rounds are independent and run in parallel.
+#pragma once
+
+#include "haf_grasp/sim/depth_sensor.hpp"
+#include "haf_grasp/sim/grasp_judge.hpp"
+#include "haf_grasp/sim/grasp_method.hpp"
+#include "haf_grasp/sim/scene.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace haf_grasp {
+namespace sim {
+
+struct BenchmarkParameters {
+  SceneParameters scene;            ///< scene type and objects per scene
+  int rounds = 10;
+  std::uint64_t seed = 0;           ///< round r uses scene seed roundSeed(seed, r)
+  int threads = 2;                  ///< worker threads over (method, round) pairs
+  int max_consecutive_failures = 2; ///< the protocol's stop rule
+  int extra_attempts = 2;           ///< at most 2 * objects + extra_attempts attempts per round
+  int scene_images = 3;             ///< rounds whose first view is drawn in the report
+  std::string work_dir;             ///< where views are written for methods that need files
+  bool keep_views = false;          ///< keep those files (otherwise deleted after use)
+};
+
+struct AttemptRecord {
+  int index = 0;
+  Grasp grasp;                      ///< world frame
+  int grasps_proposed = 0;
+  JudgeResult judged;
+  double render_ms = 0, detect_ms = 0, judge_ms = 0;  ///< wall clock
+};
+
+struct RoundRecord {
+  std::string method;
+  int round = 0;
+  std::uint64_t scene_seed = 0;
+  int objects_placed = 0;
+  int objects_removed = 0;
+  std::vector<AttemptRecord> attempts;
+  std::string stop_reason;          ///< cleared, no_grasp, consecutive_failures, max_attempts, detector_error, scene_error, resettle_error
+  std::string error;                ///< message for the *_error stop reasons
+  double generate_ms = 0, total_ms = 0;
+  DepthImage first_view;            ///< kept for the report's scene images (empty otherwise)
+  Eigen::Isometry3d camera = Eigen::Isometry3d::Identity();
+  int successes() const;
+};
+
+struct MethodSummary {
+  std::string method;
+  int rounds = 0, failed_rounds = 0;
+  int attempts = 0, successes = 0, placed = 0, removed = 0;
+  double gsr = 0, dr = 0;           ///< successes / attempts, removed / placed
+  int approach_collisions = 0, empties = 0, slips = 0;
+  double mean_detect_ms = 0, mean_round_ms = 0;
+};
+
+struct BenchmarkResult {
+  std::vector<RoundRecord> rounds;  ///< method-major, then round order
+  std::vector<MethodSummary> summaries;
+  double wall_ms = 0;
+};
+
+std::uint64_t roundSeed(std::uint64_t seed, int round);
+
+/// Runs the protocol for every method on the same scenes. A round whose scene cannot be
+/// generated or whose detector fails is recorded with its error, never dropped.
+BenchmarkResult runBenchmark(const ObjectSet& objects, const std::vector<std::shared_ptr<const GraspMethod>>& methods,
+                             const GraspJudge& judge, const DepthSensor& sensor, const BenchmarkParameters& params);
+
+std::string benchmarkJson(const BenchmarkResult& result, const BenchmarkParameters& params, const std::string& gripper);
+/// Writes results.json, report.md, gsr_dr.png and scene_*.png into @p out_dir.
+/// @throw SimError(kIo) naming the file.
+void writeBenchmarkReport(const BenchmarkResult& result, const BenchmarkParameters& params, const DepthSensor& sensor,
+                          const std::string& gripper, const std::string& out_dir);
+
+}  // namespace sim
+}  // namespace haf_grasp

@@ -1,0 +1,239 @@
+// haf_sim: scenes, rendering, grasp judging and the clutter-removal benchmark from the shell.
+// Exit codes: 0 ok, 1 unexpected error, 2 usage, 3..9 haf_grasp::sim::SimErrorCode.
+#include "haf_grasp/sim/benchmark.hpp"
+#include "haf_grasp/sim/error.hpp"
+#ifdef HAF_SIM_WITH_DETECTOR
+#include "haf_grasp/sim/haf_method.hpp"
+#endif
+
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <sys/stat.h>
+
+using namespace haf_grasp;
+using namespace haf_grasp::sim;
+
+namespace {
+
+const char* kUsage =
+    "usage:\n"
+    "  haf_sim scene  --type single|pile|packed|basket|stacked --objects DIR|procedural[:kind,...] [--n N] [--seed S] --out SCENE.json\n"
+    "  haf_sim render --scene SCENE.json --out DIR [--seed S] [--views 1|2] [--no-noise]\n"
+    "  haf_sim judge  --scene SCENE.json [--gripper YAML] (--grasp JSON | --grasps FILE [--camera POSE.json] [--index I])\n"
+    "  haf_sim bench  --scene TYPE --objects DIR|procedural --objects-per-scene N --rounds R --seed S\n"
+    "                 --method haf|random|highest|cmd:\"COMMAND\" [--method ...] [--model DIR] [--gripper YAML]\n"
+    "                 [--threads T] [--keep-views] --out DIR\n";
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Args {
+  std::map<std::string, std::string> values;
+  std::vector<std::string> methods;
+  std::map<std::string, bool> flags;
+
+  bool has(const std::string& k) const { return values.count(k) > 0; }
+  std::string get(const std::string& k) const {
+    const auto it = values.find(k);
+    if (it == values.end()) throw UsageError("missing --" + k);
+    return it->second;
+  }
+  std::string get(const std::string& k, const std::string& fallback) const { return has(k) ? values.at(k) : fallback; }
+  long number(const std::string& k, long fallback) const {
+    if (!has(k)) return fallback;
+    char* end = nullptr;
+    const long v = std::strtol(values.at(k).c_str(), &end, 10);
+    if (end == values.at(k).c_str() || *end) throw UsageError("--" + k + " must be an integer, got '" + values.at(k) + "'");
+    return v;
+  }
+};
+
+Args parse(int argc, char** argv, int first) {
+  Args a;
+  for (int i = first; i < argc; ++i) {
+    std::string k = argv[i];
+    if (k.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + k + "'");
+    k = k.substr(2);
+    if (k == "no-noise" || k == "keep-views") {
+      a.flags[k] = true;
+      continue;
+    }
+    if (i + 1 >= argc) throw UsageError("--" + k + " needs a value");
+    const std::string v = argv[++i];
+    if (k == "method") a.methods.push_back(v);
+    else a.values[k] = v;
+  }
+  return a;
+}
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SimError(SimErrorCode::kIo, "cannot read '" + path + "'");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void writeText(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw SimError(SimErrorCode::kIo, "cannot write '" + path + "'");
+  out << text;
+}
+
+void makeDir(const std::string& dir) {
+  std::string partial;
+  std::stringstream ss(dir);
+  std::string item;
+  if (!dir.empty() && dir[0] == '/') partial = "/";
+  while (std::getline(ss, item, '/')) {
+    if (item.empty()) continue;
+    partial += item + "/";
+    ::mkdir(partial.c_str(), 0755);
+  }
+  struct stat st;
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) throw SimError(SimErrorCode::kIo, "cannot create folder '" + dir + "'");
+}
+
+std::string defaultGripper() { return std::string(HAF_SOURCE_DIR) + "/config/grippers/generic_8cm.yaml"; }
+
+int cmdScene(const Args& a) {
+  SceneParameters p;
+  p.type = sceneTypeFromString(a.get("type"));
+  p.num_objects = static_cast<int>(a.number("n", 5));
+  const Scene scene = generateScene(ObjectSet::fromSpec(a.get("objects")), p, static_cast<std::uint64_t>(a.number("seed", 0)));
+  writeText(a.get("out"), sceneToJson(scene) + "\n");
+  std::cout << "scene " << toString(scene.type) << " with " << scene.objects.size() << " objects -> " << a.get("out") << "\n";
+  return 0;
+}
+
+int cmdRender(const Args& a) {
+  const Scene scene = sceneFromJson(readText(a.get("scene")));
+  const std::string out = a.get("out");
+  makeDir(out);
+  DepthNoiseParameters noise;
+  noise.enabled = !a.flags.count("no-noise");
+  const DepthSensor sensor({}, noise);
+  const int views = static_cast<int>(a.number("views", 1));
+  if (views < 1 || views > 2) throw UsageError("--views must be 1 or 2");
+  const auto seed = static_cast<std::uint64_t>(a.number("seed", 0));
+  for (int v = 0; v < views; ++v) {
+    const Eigen::Isometry3d pose = defaultCameraPose(v);
+    const DepthImage img = sensor.render(scene, pose, seed * 2 + v);
+    const std::string stem = out + "/view" + std::to_string(v);
+    writePcd(stem + ".pcd", sensor.toCloud(img), img.width, img.height);
+    writeText(stem + "_camera.json", cameraPoseJson(pose, sensor.intrinsics()) + "\n");
+    std::cout << stem << ".pcd " << stem << "_camera.json\n";
+  }
+  writeText(out + "/scene.json", sceneToJson(scene) + "\n");
+  return 0;
+}
+
+int cmdJudge(const Args& a) {
+  const Scene scene = sceneFromJson(readText(a.get("scene")));
+  const GraspJudge judge(loadGripper(a.get("gripper", defaultGripper())));
+  std::vector<Grasp> grasps;
+  if (a.has("grasp")) {
+    grasps = parseDetectorJson("{\"frame\": \"world\", \"grasps\": [" + a.get("grasp") + "]}", Eigen::Isometry3d::Identity(),
+                               judge.gripper().max_opening);
+  } else {
+    const Eigen::Isometry3d T = a.has("camera") ? cameraPoseFromJson(readText(a.get("camera"))) : Eigen::Isometry3d::Identity();
+    grasps = parseDetectorJson(readText(a.get("grasps")), T, judge.gripper().max_opening);
+  }
+  const long index = a.number("index", 0);
+  if (index < 0 || index >= static_cast<long>(grasps.size()))
+    throw SimError(SimErrorCode::kBadInput, "grasp index " + std::to_string(index) + " out of range (" + std::to_string(grasps.size()) + " grasps)");
+  const JudgeResult r = judge.judge(scene, grasps[index]);
+  nlohmann::json j = {{"result", toString(r.outcome)}, {"held_ids", r.held_ids}, {"touched_ids", r.touched_ids},
+                      {"collision_with", r.collision_with}, {"insertion", r.insertion}, {"final_opening", r.final_opening},
+                      {"sim_steps", r.sim_steps}, {"gripper", judge.gripper().name}};
+  std::cout << j.dump() << "\n";
+  return 0;
+}
+
+int cmdBench(const Args& a) {
+  BenchmarkParameters p;
+  p.scene.type = sceneTypeFromString(a.get("scene"));
+  p.scene.num_objects = static_cast<int>(a.number("objects-per-scene", 5));
+  p.rounds = static_cast<int>(a.number("rounds", 10));
+  p.seed = static_cast<std::uint64_t>(a.number("seed", 0));
+  p.threads = static_cast<int>(a.number("threads", 2));
+  p.keep_views = a.flags.count("keep-views") > 0;
+  if (p.rounds <= 0) throw UsageError("--rounds must be positive");
+  if (p.scene.num_objects <= 0) throw SimError(SimErrorCode::kNoObjects, "--objects-per-scene must be positive (zero objects)");
+  const std::string out = a.get("out");
+  makeDir(out);
+  p.work_dir = out + "/views";
+  const std::string gripper_path = a.get("gripper", defaultGripper());
+  const GraspJudge judge(loadGripper(gripper_path));
+  const ObjectSet objects = ObjectSet::fromSpec(a.get("objects"));
+  if (a.methods.empty()) throw UsageError("missing --method");
+  std::vector<std::shared_ptr<const GraspMethod>> methods;
+  bool files = false;
+  for (const auto& m : a.methods) {
+    if (m == "random") {
+      methods.push_back(std::make_shared<RandomTopGrasp>(judge.gripper().max_opening));
+    } else if (m == "highest") {
+      methods.push_back(std::make_shared<HighestTopGrasp>(judge.gripper().max_opening));
+    } else if (m.rfind("cmd:", 0) == 0 && m.size() > 4) {
+      methods.push_back(std::make_shared<CommandMethod>(m.substr(4), judge.gripper().max_opening));
+      files = true;
+    } else if (m == "haf") {
+#ifdef HAF_SIM_WITH_DETECTOR
+      try {
+        methods.push_back(std::make_shared<HafMethod>(a.get("model")));
+      } catch (const UsageError&) {
+        throw UsageError("--method haf needs --model DIR");
+      } catch (const std::exception& e) {
+        throw SimError(SimErrorCode::kDetector, std::string("cannot load the HAF model: ") + e.what());
+      }
+#else
+      throw UsageError("this haf_sim was built without the core detector; use --method cmd:\"haf_detect --fit-table\"");
+#endif
+    } else {
+      throw UsageError("unknown method '" + m + "' (haf, random, highest, cmd:\"COMMAND\")");
+    }
+  }
+  if (files) makeDir(p.work_dir);
+  const DepthSensor sensor;
+  const BenchmarkResult result = runBenchmark(objects, methods, judge, sensor, p);
+  writeBenchmarkReport(result, p, sensor, judge.gripper().name, out);
+  for (const auto& s : result.summaries)
+    std::cout << s.method << ": GSR " << s.successes << "/" << s.attempts << " = " << s.gsr << ", DR " << s.removed << "/"
+              << s.placed << " = " << s.dr << ", failed rounds " << s.failed_rounds << ", mean round " << s.mean_round_ms / 1000.0
+              << " s\n";
+  std::cout << "wall time " << result.wall_ms / 1000.0 << " s -> " << out << "/results.json, " << out << "/report.md\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
+    std::cout << kUsage;
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string command = argv[1];
+  try {
+    const Args args = parse(argc, argv, 2);
+    if (command == "scene") return cmdScene(args);
+    if (command == "render") return cmdRender(args);
+    if (command == "judge") return cmdJudge(args);
+    if (command == "bench") return cmdBench(args);
+    throw UsageError("unknown command '" + command + "'");
+  } catch (const UsageError& e) {
+    std::cerr << "haf_sim: " << e.what() << "\n" << kUsage;
+    return 2;
+  } catch (const SimError& e) {
+    std::cerr << "haf_sim: error: " << e.what() << "\n";
+    return static_cast<int>(e.code());
+  } catch (const std::exception& e) {
+    std::cerr << "haf_sim: unexpected error: " << e.what() << "\n";
+    return 1;
+  }
+}

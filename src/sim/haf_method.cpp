@@ -1,0 +1,36 @@
+#include "haf_grasp/sim/haf_method.hpp"
+
+#include "haf_grasp/core/grasp_detector.hpp"
+
+namespace haf_grasp {
+namespace sim {
+
+HafMethod::HafMethod(const std::string& model_dir) {
+  DetectorParameters params = DetectorParameters::top();
+  params.threads = 1;
+  detector_ = std::make_unique<GraspDetector>(GraspDetector::fromModelDir(model_dir, params));
+}
+
+HafMethod::~HafMethod() = default;
+
+Proposal HafMethod::propose(const View& view, Rng&) const {
+  Proposal out;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  for (const auto& p : view.cloud) {
+    if (!p.allFinite()) continue;
+    const Eigen::Vector3d w = view.world_T_camera * p.cast<double>();
+    if (std::abs(w.x()) > view.search_half || std::abs(w.y()) > view.search_half) continue;
+    cloud.push_back(pcl::PointXYZ(static_cast<float>(w.x()), static_cast<float>(w.y()), static_cast<float>(w.z())));
+  }
+  try {
+    out.grasps = detector_->detect(cloud).grasps;
+  } catch (const DetectionError&) {
+    // Nothing usable to grasp in this view: the protocol's "no grasp found".
+  } catch (const std::exception& e) {
+    out.error = std::string("haf detector: ") + e.what();
+  }
+  return out;
+}
+
+}  // namespace sim
+}  // namespace haf_grasp
