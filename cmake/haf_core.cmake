@@ -2,17 +2,20 @@
 haf_add_ros_free_library(haf_grasp_core
   src/core/height_grid.cpp
   src/core/features.cpp
+  src/core/dot_kernel.cpp
   src/core/classifier.cpp
   src/core/weighting.cpp
   src/core/table_frame.cpp
   src/core/window_grid.cpp
   src/core/grasp_detector.cpp
   src/io/cloud_io.cpp
+  src/io/rgb_image.cpp
+  src/io/grasp_output.cpp
 )
 target_include_directories(haf_grasp_core SYSTEM PUBLIC ${PCL_INCLUDE_DIRS} ${LIBSVM_INCLUDE_DIR})
 # libsvm first, and only the PCL libraries we use: pcl_ml (pulled in by pcl_segmentation)
 # exports its own, incompatible copy of libsvm's svm_* symbols.
-target_link_libraries(haf_grasp_core PUBLIC ${LIBSVM_LIBRARY} Eigen3::Eigen
+target_link_libraries(haf_grasp_core PUBLIC ${LIBSVM_LIBRARY} Eigen3::Eigen nlohmann_json::nlohmann_json PNG::PNG
   ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} Threads::Threads)
 
 # Training (ROS-free): synthetic scenes, labels, feature selection, SVM training.
@@ -26,3 +29,23 @@ target_link_libraries(haf_grasp_training PUBLIC haf_grasp_core)
 
 add_executable(haf_train src/cli/haf_train.cpp)
 target_link_libraries(haf_train PRIVATE haf_grasp_training)
+
+add_executable(haf_detect src/cli/haf_detect.cpp)
+target_link_libraries(haf_detect PRIVATE haf_grasp_core)
+target_compile_definitions(haf_detect PRIVATE
+  HAF_GRASP_DEFAULT_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/model")
+
+if(CATKIN_ENABLE_TESTING)
+  foreach(t height_grid_test features_test classifier_test weighting_test grasp_detector_test
+            cloud_io_test haf_detect_cli_test)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/${t}.cpp)
+      catkin_add_gtest(${t} test/unit/${t}.cpp)
+      target_link_libraries(${t} haf_grasp_core gtest_main)
+      target_compile_definitions(${t} PRIVATE HAF_SHARED_DIR="${HAF_SHARED_DIR}"
+        HAF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" HAF_DETECT_BIN="$<TARGET_FILE:haf_detect>")
+    endif()
+  endforeach()
+  if(TARGET haf_detect_cli_test)
+    add_dependencies(haf_detect_cli_test haf_detect)
+  endif()
+endif()

@@ -1,7 +1,7 @@
 // haf_train: builds grasp classifiers from data the project generates itself.
 //
 //   haf_train first-model --out DIR [--seed S] [--train-scenes N] [--test-scenes N]
-//                         [--candidates N] [--features K] [--threads N]
+//                         [--candidates N] [--features K] [--max-train N] [--threads N]
 //   haf_train demo-scene --out FILE.pcd [--seed S]
 //
 // Exit codes: 0 ok, 2 bad arguments, 3 cannot write output, 1 anything else.
@@ -45,6 +45,7 @@ int firstModel(const std::vector<std::string>& args, const std::string& command_
   std::string out;
   std::uint64_t seed = 1;
   int train_scenes = 240, test_scenes = 60, candidates = 3000, top = 80, threads = 0;
+  int max_train = 6000;
   for (std::size_t i = 0; i < args.size(); ++i) {
     auto value = [&]() {
       if (i + 1 >= args.size()) throw UsageError(args[i] + " needs a value");
@@ -57,6 +58,7 @@ int firstModel(const std::vector<std::string>& args, const std::string& command_
     else if (a == "--test-scenes") test_scenes = static_cast<int>(parseInt(a, value(), 2, 100000));
     else if (a == "--candidates") candidates = static_cast<int>(parseInt(a, value(), 2, 200000));
     else if (a == "--features") top = static_cast<int>(parseInt(a, value(), 1, 5000));
+    else if (a == "--max-train") max_train = static_cast<int>(parseInt(a, value(), 10, 10000000));
     else if (a == "--threads") threads = static_cast<int>(parseInt(a, value(), 0, 256));
     else throw UsageError("unknown option '" + a + "'");
   }
@@ -93,6 +95,7 @@ int firstModel(const std::vector<std::string>& args, const std::string& command_
   const FeatureMatrix x = xc(Eigen::all, best);
   TrainParameters tp;
   tp.seed = seed;
+  tp.max_train = max_train;
   std::cerr << "haf_train: training RBF SVM on " << x.rows() << " x " << x.cols() << "\n";
   const TrainReport rep = trainSvm(x, train.labels, tp, files.model, files.range);
 

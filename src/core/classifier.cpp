@@ -2,6 +2,7 @@
 
 #include <svm.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -216,29 +217,56 @@ SvmClassifier::SvmClassifier(const std::string& model_path, const std::string& r
   sv_.setZero(m, expected_features);
   coef_.resize(m);
   for (int i = 0; i < m; ++i) {
-    coef_[i] = model_->sv_coef[0][i];
-    for (const svm_node* p = model_->SV[i]; p->index != -1; ++p) sv_(i, p->index - 1) = p->value;
+    coef_[i] = static_cast<float>(model_->sv_coef[0][i]);
+    for (const svm_node* p = model_->SV[i]; p->index != -1; ++p)
+      sv_(i, p->index - 1) = static_cast<float>(p->value);
   }
-  sv_sq_ = sv_.rowwise().squaredNorm();
+  dots_ = DotKernel(sv_.data(), m, expected_features);
+  // Padded to the kernel's width; padding has coefficient 0.
+  coef_.conservativeResize(dots_.padded());
+  coef_.tail(dots_.padded() - m).setZero();
+  neg_g_sv_sq_ = Eigen::ArrayXf::Zero(dots_.padded());
+  neg_g_sv_sq_.head(m) = -static_cast<float>(gamma_) * sv_.rowwise().squaredNorm().array();
 }
 
 SvmClassifier::~SvmClassifier() {
   if (model_) svm_free_and_destroy_model(&model_);
 }
 
-void SvmClassifier::decide(const FeatureMatrix& raw, Eigen::VectorXd& out) const {
-  FeatureMatrix x = raw;
-  scaler_.apply(x);
+void SvmClassifier::decide(const FeatureRows& raw, Eigen::VectorXd& out) const {
+  if (raw.cols() != featureCount())
+    throw std::invalid_argument("SvmClassifier: " + std::to_string(raw.cols()) +
+                                " features given, model has " + std::to_string(featureCount()));
   if (!rbf_) {
+    FeatureMatrix x = raw;
+    scaler_.apply(x);
     decideWithLibsvm(x, out);
     return;
   }
-  // ||x - s||^2 = |x|^2 + |s|^2 - 2 x.s, all support vectors at once (one GEMM).
-  Eigen::MatrixXd k = x * sv_.transpose();
-  const Eigen::VectorXd x_sq = x.rowwise().squaredNorm();
-  k = ((-2.0 * k).colwise() + x_sq).rowwise() + sv_sq_.transpose();
-  k = (-gamma_ * k.array().max(0.0)).exp().matrix();
-  out = sign_ * ((k * coef_).array() - rho_).matrix();
+  // Per-thread scratch, reused across calls: no allocation or clearing per batch.
+  thread_local MatrixXfRow xf;
+  thread_local std::vector<float> dots;
+  if (xf.rows() < raw.rows() || xf.cols() != raw.cols()) xf.resize(raw.rows(), raw.cols());
+  for (Eigen::Index i = 0; i < raw.rows(); ++i)
+    for (Eigen::Index j = 0; j < raw.cols(); ++j)
+      xf(i, j) = static_cast<float>(scaler_.scale(static_cast<int>(j), raw(i, j)));
+  // exp(-g |x - s|^2) with |x - s|^2 = |x|^2 + |s|^2 - 2 x.s. Windows go through in chunks so
+  // that the chunk's dot products stay in cache.
+  constexpr int kChunk = 128;
+  const int n = static_cast<int>(raw.rows()), mp = dots_.padded();
+  if (dots.size() < static_cast<std::size_t>(kChunk) * mp) dots.resize(static_cast<std::size_t>(kChunk) * mp);
+  const float g = static_cast<float>(gamma_);
+  float g_x_sq[kChunk];
+  out.resize(n);
+  for (int i0 = 0; i0 < n; i0 += kChunk) {
+    const int len = std::min(kChunk, n - i0);
+    const float* xc = xf.data() + static_cast<std::size_t>(i0) * xf.cols();
+    dots_.dotProducts(xc, len, dots.data());
+    for (int i = 0; i < len; ++i) g_x_sq[i] = g * xf.row(i0 + i).squaredNorm();
+    dots_.rbfSums(dots.data(), len, coef_.data(), neg_g_sv_sq_.data(), 2.0f * g, g_x_sq,
+                  out.data() + i0);
+  }
+  out = sign_ * (out.array() - rho_).matrix();
 }
 
 void SvmClassifier::decideWithLibsvm(const FeatureMatrix& scaled, Eigen::VectorXd& out) const {

@@ -201,8 +201,7 @@ void FeatureSet::evaluate(const AccumulatedGrid& ah, int row0, int col0, double*
 
 void FeatureSet::evaluateBatch(
     const AccumulatedGrid& ah, const std::vector<int>& rows0, const std::vector<int>& cols0,
-    Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> out)
-    const {
+    Eigen::Ref<FeatureMatrix> out) const {
   if (rows0.size() != cols0.size() || out.rows() != static_cast<Eigen::Index>(rows0.size()) ||
       out.cols() != size())
     throw std::invalid_argument("FeatureSet::evaluateBatch: shape mismatch");

@@ -205,10 +205,14 @@ HypothesisGrids GraspDetector::run(const Prepared& prep, const Hypothesis& h,
   IndicatorGrid indicator = IndicatorGrid::Zero(rows + 1, cols + 1);
   IndicatorGrid margin = IndicatorGrid::Zero(rows + 1, cols + 1);
   if (n > 0) {
-    FeatureMatrix x(static_cast<Eigen::Index>(n), features_.size());
+    // Per-thread feature buffer, grown once and reused by every hypothesis.
+    thread_local std::vector<double> buffer;
+    const std::size_t d = static_cast<std::size_t>(features_.size());
+    if (buffer.size() < n * d) buffer.resize(n * d);
+    Eigen::Map<FeatureMatrix> x(buffer.data(), static_cast<Eigen::Index>(n), features_.size());
     for (std::size_t i = 0; i < n; ++i)
       features_.evaluate(grid.accumulated, grid.windows[i].row0, grid.windows[i].col0,
-                         x.row(static_cast<Eigen::Index>(i)).data());
+                         buffer.data() + i * d);
     if (cpu_ms) (*cpu_ms)["features"] += msSince(t0);
     t0 = Clock::now();
     Eigen::VectorXd dec;

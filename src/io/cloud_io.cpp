@@ -100,6 +100,26 @@ void checkPcd(const std::string& path) {
   if (data == "binary" && available < needed)
     corrupt(path, "truncated: " + std::to_string(available) + " data bytes, expected " +
                       std::to_string(needed));
+  if (data == "ascii") {
+    // PCL accepts a short last line; count complete lines ourselves.
+    std::size_t values_per_point = 0;
+    for (int c : counts) values_per_point += static_cast<std::size_t>(c);
+    long complete = 0;
+    while (complete < points && std::getline(in, line)) {
+      std::istringstream ls(line);
+      std::size_t n = 0;
+      std::string tok;
+      while (ls >> tok) ++n;
+      if (n == 0) continue;
+      if (n != values_per_point)
+        corrupt(path, "point " + std::to_string(complete + 1) + " has " + std::to_string(n) +
+                          " values, expected " + std::to_string(values_per_point));
+      ++complete;
+    }
+    if (complete < points)
+      corrupt(path, "truncated: " + std::to_string(complete) + " of " + std::to_string(points) +
+                        " points");
+  }
   if (data == "binary_compressed" && points > 0) {
     std::uint32_t sizes2[2] = {0, 0};
     if (!in.read(reinterpret_cast<char*>(sizes2), sizeof(sizes2)))

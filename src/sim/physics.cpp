@@ -9,7 +9,7 @@ namespace haf_grasp {
 namespace sim {
 
 namespace {
-constexpr int kMaxPolyhedralVertices = 40;
+constexpr int kMaxHullVertices = 48;
 }  // namespace
 
 btTransform toBullet(const Eigen::Isometry3d& pose) {
@@ -31,30 +31,40 @@ Eigen::Isometry3d fromBullet(const btTransform& t) {
   return pose;
 }
 
+std::vector<Eigen::Vector3d> simplifyHull(const std::vector<Eigen::Vector3d>& points, int max_vertices) {
+  if (static_cast<int>(points.size()) <= max_vertices) return points;
+  // Farthest-point sampling, started at the point farthest from the centroid: deterministic
+  // and spread over the whole hull, so the simplified hull stays close to the original.
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : points) centroid += p;
+  centroid /= static_cast<double>(points.size());
+  std::vector<double> dist(points.size());
+  std::size_t first = 0;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if ((points[i] - centroid).squaredNorm() > (points[first] - centroid).squaredNorm()) first = i;
+  std::vector<Eigen::Vector3d> chosen{points[first]};
+  for (std::size_t i = 0; i < points.size(); ++i) dist[i] = (points[i] - points[first]).squaredNorm();
+  while (static_cast<int>(chosen.size()) < max_vertices) {
+    const std::size_t next = static_cast<std::size_t>(std::max_element(dist.begin(), dist.end()) - dist.begin());
+    chosen.push_back(points[next]);
+    for (std::size_t i = 0; i < points.size(); ++i) dist[i] = std::min(dist[i], (points[i] - points[next]).squaredNorm());
+  }
+  return chosen;
+}
+
 std::unique_ptr<btCollisionShape> makeObjectShape(const ObjectModel& model, double margin,
                                                   std::vector<std::unique_ptr<btCollisionShape>>& children) {
-  // Bullet's GJK is unreliable for penetrations deeper than the shapes' margins, and a 1 mm
-  // margin is shallower than one simulation step of a closing finger. So each hull is shrunk
-  // by up to `margin` (clamped for thin parts) and inflated back by the same margin: the
-  // geometry is unchanged up to rounded edges, and contacts stay within the margins.
+  // Every hull gets polyhedral features, so that contacts are found by separating axes and
+  // face clipping: whole contact patches, stable when an object is squeezed between fingers
+  // (GJK's one point per step lets squeezed objects squirt out). The separating-axis test is
+  // quadratic in the edges, so detailed hulls are first reduced to kMaxHullVertices.
   auto compound = std::make_unique<btCompoundShape>(true, static_cast<int>(model.convex_parts.size()));
   for (const auto& part : model.convex_parts) {
-    std::vector<double> coords;
-    for (const auto& v : part) coords.insert(coords.end(), {v.x(), v.y(), v.z()});
-    btConvexHullComputer computer;
-    const double shrink = computer.compute(coords.data(), 3 * sizeof(double), static_cast<int>(part.size()), margin, 0.3);
     auto hull = std::make_unique<btConvexHullShape>();
-    if (shrink > 1e-5 && computer.vertices.size() >= 4) {
-      for (int i = 0; i < computer.vertices.size(); ++i) hull->addPoint(computer.vertices[i], false);
-      hull->setMargin(shrink);
-    } else {
-      for (const auto& v : part) hull->addPoint(btVector3(v.x(), v.y(), v.z()), false);
-      hull->setMargin(0.0005);
-    }
+    for (const auto& v : simplifyHull(part, kMaxHullVertices)) hull->addPoint(btVector3(v.x(), v.y(), v.z()), false);
+    hull->setMargin(margin);
     hull->recalcLocalAabb();
-    // Face contacts by clipping (stable under a squeeze) for simple hulls; the separating-axis
-    // test is quadratic in the edges, so detailed hulls (spheres, scanned meshes) keep GJK.
-    if (hull->getNumPoints() <= kMaxPolyhedralVertices) hull->initializePolyhedralFeatures();
+    hull->initializePolyhedralFeatures();
     btTransform identity;
     identity.setIdentity();
     compound->addChildShape(identity, hull.get());

@@ -1,6 +1,9 @@
 // Grasp classifier interface and the libsvm back end (section 4.1).
 #pragma once
 
+#include "haf_grasp/core/dot_kernel.hpp"
+#include "haf_grasp/core/features.hpp"
+
 #include <Eigen/Core>
 
 #include <memory>
@@ -11,7 +14,7 @@ struct svm_model;
 
 namespace haf_grasp {
 
-using FeatureMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using FeatureRows = Eigen::Ref<const FeatureMatrix>;
 
 /// Maps raw feature vectors to graspability decision values (> 0: graspable).
 class Classifier {
@@ -21,7 +24,7 @@ class Classifier {
   virtual int featureCount() const = 0;
   /// Decision value of every row of `raw` (unscaled features) into `out` (resized).
   /// Must be thread safe: several search threads call it concurrently.
-  virtual void decide(const FeatureMatrix& raw, Eigen::VectorXd& out) const = 0;
+  virtual void decide(const FeatureRows& raw, Eigen::VectorXd& out) const = 0;
 };
 
 /// Feature scaling with svm-scale's semantics and range-file format.
@@ -57,8 +60,10 @@ class RangeScaler {
 };
 
 /// libsvm two-class model, evaluated in-process. Loads the model once; RBF models are
-/// evaluated in batches with Eigen (decision values equal svm_predict_values up to rounding),
-/// other kernels through libsvm per row.
+/// evaluated in batches: one single-precision GEMM for all window/support-vector dot products,
+/// then a fused exp-and-sum per window (decision values equal svm_predict_values up to float
+/// rounding, |error| < 1e-4 * (1 + sum|coef|) in practice; see classifier_test). Other kernels
+/// go through libsvm row by row.
 class SvmClassifier : public Classifier {
  public:
   /// @param expected_features the feature-file size the model must match.
@@ -71,12 +76,15 @@ class SvmClassifier : public Classifier {
   SvmClassifier& operator=(const SvmClassifier&) = delete;
 
   int featureCount() const override { return scaler_.featureCount(); }
-  void decide(const FeatureMatrix& raw, Eigen::VectorXd& out) const override;
+  void decide(const FeatureRows& raw, Eigen::VectorXd& out) const override;
 
   /// libsvm's own per-row evaluation of already scaled rows (the reference for tests).
   void decideWithLibsvm(const FeatureMatrix& scaled, Eigen::VectorXd& out) const;
   const RangeScaler& scaler() const { return scaler_; }
   int supportVectorCount() const { return static_cast<int>(sv_.rows()); }
+  double coefficientSum() const { return coef_.abs().sum(); }
+  /// Use the portable dot-product kernel instead of the AVX2 one (for tests).
+  void setPortableKernel(bool portable) { dots_.setPortable(portable); }
   bool isRbf() const { return rbf_; }
 
  private:
@@ -86,9 +94,11 @@ class SvmClassifier : public Classifier {
   double gamma_ = 0.0;
   double rho_ = 0.0;
   double sign_ = 1.0;      // +1 if libsvm's first label is the graspable class (+1)
-  FeatureMatrix sv_;       // support vectors, dense
-  Eigen::VectorXd coef_;   // their coefficients
-  Eigen::VectorXd sv_sq_;  // squared norms
+  using MatrixXfRow = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  MatrixXfRow sv_;          // support vectors, dense
+  Eigen::ArrayXf coef_;        // their coefficients (padded with 0)
+  Eigen::ArrayXf neg_g_sv_sq_;  // -gamma * |s|^2 (padded with 0)
+  DotKernel dots_;          // all window . support-vector products
 };
 
 /// Loads the three files of a model folder: features.txt, range.txt, model.svm.

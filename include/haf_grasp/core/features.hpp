@@ -17,6 +17,9 @@
 
 namespace haf_grasp {
 
+/// One feature vector per row.
+using FeatureMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
 /// Inclusive cell rectangle inside a feature window.
 struct Rect {
   int r0 = 0, c0 = 0, r1 = 0, c1 = 0;
@@ -75,8 +78,7 @@ class FeatureSet {
   /// (rows0[i], cols0[i]). `out` must already have the right shape.
   void evaluateBatch(const AccumulatedGrid& ah, const std::vector<int>& rows0,
                      const std::vector<int>& cols0,
-                     Eigen::Ref<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
-                                              Eigen::RowMajor>> out) const;
+                     Eigen::Ref<FeatureMatrix> out) const;
 
  private:
   void compile();

@@ -32,7 +32,7 @@ struct PhysicsParameters {
   double gravity = 9.81;           ///< [m/s^2]
   double object_friction = 0.6;    ///< Coulomb coefficient (Bullet multiplies the two bodies')
   double table_friction = 0.6;
-  double collision_margin = 0.001; ///< [m] convex-hull margin, taken inside the hull (see makeObjectShape)
+  double collision_margin = 0.0005; ///< [m] hull margin (Bullet's default 4 cm is far too big for household objects)
 };
 
 class PhysicsWorld {
@@ -72,10 +72,14 @@ class PhysicsWorld {
   std::vector<std::unique_ptr<btTypedConstraint>> constraints_;
 };
 
-/// Collision shape of a model: a compound of its convex parts, each shrunk by up to
-/// @p margin [m] and given that margin, so the surface stays where the mesh is.
+/// Collision shape of a model: a compound of its convex parts, each with polyhedral
+/// features (separating-axis contacts); hulls of more than 48 vertices are reduced to 48 by
+/// farthest-point sampling (an inner approximation, within a few millimetres for our objects).
 std::unique_ptr<btCollisionShape> makeObjectShape(const ObjectModel& model, double margin,
                                                   std::vector<std::unique_ptr<btCollisionShape>>& children);
+
+/// At most @p max_vertices of @p points, spread by farthest-point sampling (deterministic).
+std::vector<Eigen::Vector3d> simplifyHull(const std::vector<Eigen::Vector3d>& points, int max_vertices);
 
 btTransform toBullet(const Eigen::Isometry3d& pose);
 Eigen::Isometry3d fromBullet(const btTransform& t);

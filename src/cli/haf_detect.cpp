@@ -1,0 +1,166 @@
+// haf_detect: grasps from a PCD file, as JSON on stdout. See README.md ("haf_detect").
+#include "haf_grasp/core/grasp_detector.hpp"
+#include "haf_grasp/io/cloud_io.hpp"
+#include "haf_grasp/io/grasp_output.hpp"
+
+#include <cmath>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#ifndef HAF_GRASP_DEFAULT_MODEL_DIR
+#define HAF_GRASP_DEFAULT_MODEL_DIR "data/model"
+#endif
+
+namespace {
+
+using namespace haf_grasp;
+
+// Exit codes (documented in README.md).
+enum Exit {
+  kOk = 0,
+  kInternal = 1,
+  kUsage = 2,
+  kCannotOpen = 3,
+  kCorruptCloud = 4,
+  kEmptyCloud = 5,
+  kOutsideSearchArea = 6,
+  kBadModel = 7,
+  kNoGrasp = 8,
+  kNoTable = 9,
+};
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+const char* kUsageText =
+    "usage: haf_detect CLOUD.pcd [--top K] [--fit-table] [--search-center X Y Z]\n"
+    "                  [--search-size SX SY] [--profile top|full] [--png FILE] [--model DIR]\n"
+    "                  [--max-time S] [--threshold Q] [--threads N] [--min-height M]";
+
+double number(const std::string& flag, const std::string& v) {
+  std::size_t used = 0;
+  double x = NAN;
+  try {
+    x = std::stod(v, &used);
+  } catch (...) {
+    used = 0;
+  }
+  if (used != v.size() || !std::isfinite(x)) throw UsageError(flag + ": '" + v + "' is not a number");
+  return x;
+}
+
+int run(const std::vector<std::string>& args) {
+  std::string cloud_path, png_path, model_dir = HAF_GRASP_DEFAULT_MODEL_DIR, profile = "top";
+  DetectorParameters p = DetectorParameters::top();
+  bool fit_table = false, have_center = false;
+  Vec3 center = Vec3::Zero();
+  Eigen::Vector2d size(0, 0);
+  int top_k = p.top_k, threads = 0;
+  double max_time = p.max_time, threshold = 0.0, min_height = p.min_center_height;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> const std::string& {
+      if (i + 1 >= args.size()) throw UsageError(a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsageText << "\n";
+      return kOk;
+    } else if (a == "--top") {
+      const double k = number(a, value());
+      if (k < 1 || k > 10000 || k != std::floor(k)) throw UsageError("--top must be an integer >= 1");
+      top_k = static_cast<int>(k);
+    } else if (a == "--fit-table") {
+      fit_table = true;
+    } else if (a == "--search-center") {
+      for (int k = 0; k < 3; ++k) center[k] = number(a, value());
+      have_center = true;
+    } else if (a == "--search-size") {
+      for (int k = 0; k < 2; ++k) size[k] = number(a, value());
+      if (size.x() <= 0 || size.y() <= 0) throw UsageError("--search-size must be > 0 m");
+    } else if (a == "--profile") {
+      profile = value();
+      if (profile != "top" && profile != "full") throw UsageError("--profile must be top or full");
+    } else if (a == "--png") {
+      png_path = value();
+    } else if (a == "--model") {
+      model_dir = value();
+    } else if (a == "--max-time") {
+      max_time = number(a, value());
+      if (!(max_time > 0)) throw UsageError("--max-time must be > 0 s");
+    } else if (a == "--threshold") {
+      threshold = number(a, value());
+    } else if (a == "--threads") {
+      const double t = number(a, value());
+      if (t < 0 || t > 256 || t != std::floor(t)) throw UsageError("--threads must be 0..256");
+      threads = static_cast<int>(t);
+    } else if (a == "--min-height") {
+      min_height = number(a, value());
+    } else if (!a.empty() && a[0] == '-') {
+      throw UsageError("unknown option '" + a + "'");
+    } else if (cloud_path.empty()) {
+      cloud_path = a;
+    } else {
+      throw UsageError("more than one cloud given ('" + a + "')");
+    }
+  }
+  if (cloud_path.empty()) throw UsageError("no cloud given");
+
+  if (profile == "full") p = DetectorParameters::full();
+  p.top_k = top_k;
+  p.fit_table = fit_table;
+  p.search_center_set = have_center;
+  p.search_center = center;
+  p.search_size = size;
+  p.max_time = max_time;
+  p.quality_threshold = threshold;
+  p.threads = threads;
+  p.min_center_height = min_height;
+
+  const pcl::PointCloud<pcl::PointXYZ> cloud = loadCloud(cloud_path);
+  std::unique_ptr<GraspDetector> detector;
+  try {
+    detector = std::make_unique<GraspDetector>(GraspDetector::fromModelDir(model_dir, p));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  } catch (const std::exception& e) {
+    std::cerr << "haf_detect: model: " << e.what() << "\n";
+    return kBadModel;
+  }
+  const DetectionResult result = detector->detect(cloud);
+  if (!png_path.empty()) writeGraspPicture(png_path, *detector, cloud, result);
+  std::cout << toJson(result).dump(1) << "\n";
+  if (result.grasps.empty()) {
+    std::cerr << "haf_detect: no grasp found (" << toString(result.status) << ")\n";
+    return kNoGrasp;
+  }
+  return kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(std::vector<std::string>(argv + 1, argv + argc));
+  } catch (const UsageError& e) {
+    std::cerr << "haf_detect: " << e.what() << "\n" << kUsageText << "\n";
+    return kUsage;
+  } catch (const CloudReadError& e) {
+    std::cerr << "haf_detect: " << e.what() << "\n";
+    return e.code() == CloudReadError::Code::kCannotOpen ? kCannotOpen : kCorruptCloud;
+  } catch (const DetectionError& e) {
+    std::cerr << "haf_detect: " << e.what() << "\n";
+    switch (e.code()) {
+      case DetectionError::Code::kEmptyCloud:
+      case DetectionError::Code::kNoFinitePoints: return kEmptyCloud;
+      case DetectionError::Code::kNoPointsInSearchArea: return kOutsideSearchArea;
+      case DetectionError::Code::kTableNotFound: return kNoTable;
+    }
+    return kInternal;
+  } catch (const std::exception& e) {
+    std::cerr << "haf_detect: " << e.what() << "\n";
+    return kInternal;
+  }
+}

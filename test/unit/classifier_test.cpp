@@ -1,0 +1,209 @@
+#include "haf_grasp/core/classifier.hpp"
+
+#include <gtest/gtest.h>
+#include <svm.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+using namespace haf_grasp;
+
+namespace {
+
+std::string tempDir() {
+  static const std::string dir = [] {
+    auto p = std::filesystem::temp_directory_path() / ("haf_classifier_test_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(p);
+    return p.string();
+  }();
+  return dir;
+}
+
+void quiet(const char*) {}
+
+// Trains a small RBF model with libsvm on a known rule and writes model + range files.
+struct SmallModel {
+  std::string model = tempDir() + "/model.svm", range = tempDir() + "/range.txt";
+  int d = 6;
+  SmallModel() {
+    std::mt19937 rng(3);
+    std::normal_distribution<double> n(0.0, 2.0);
+    FeatureMatrix x(300, d);
+    std::vector<double> y(300);
+    for (int i = 0; i < 300; ++i) {
+      for (int j = 0; j < d; ++j) x(i, j) = n(rng) * (j + 1);
+      x(i, 4) = 7.0;  // constant feature: svm-scale semantics give 0
+      y[static_cast<std::size_t>(i)] = (x(i, 0) + 0.5 * x(i, 1) - 0.2 * x(i, 2) > 0.3) ? 1 : 0;
+    }
+    // Negatives labelled 0 and seen first: libsvm's first label is then 0 (it only reorders
+    // the pair -1/+1), so decision values have the opposite sign of "graspable".
+    y[0] = 0;
+    const RangeScaler scaler = RangeScaler::fit(x);
+    scaler.save(range);
+    FeatureMatrix xs = x;
+    scaler.apply(xs);
+    std::vector<std::vector<svm_node>> rows(300);
+    std::vector<svm_node*> ptr;
+    for (int i = 0; i < 300; ++i) {
+      for (int j = 0; j < d; ++j)
+        if (xs(i, j) != 0.0) rows[static_cast<std::size_t>(i)].push_back({j + 1, xs(i, j)});
+      rows[static_cast<std::size_t>(i)].push_back({-1, 0});
+      ptr.push_back(rows[static_cast<std::size_t>(i)].data());
+    }
+    svm_problem prob{300, y.data(), ptr.data()};
+    svm_parameter p{};
+    p.svm_type = C_SVC;
+    p.kernel_type = RBF;
+    p.gamma = 0.4;
+    p.C = 10;
+    p.cache_size = 50;
+    p.eps = 1e-4;
+    p.shrinking = 1;
+    svm_set_print_string_function(&quiet);
+    svm_model* m = svm_train(&prob, &p);
+    svm_save_model(model.c_str(), m);
+    svm_free_and_destroy_model(&m);
+  }
+};
+
+const SmallModel& smallModel() {
+  static const SmallModel m;
+  return m;
+}
+
+std::string writeFile(const std::string& name, const std::string& text) {
+  const std::string path = tempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string loadError(const std::string& model, const std::string& range, int d) {
+  try {
+    SvmClassifier c(model, range, d);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST(RangeScaler, FollowsSvmScaleFormula) {
+  const RangeScaler s(-1.0, 1.0, {0.0, 2.0, 5.0}, {10.0, 2.0, 6.0});
+  EXPECT_DOUBLE_EQ(s.scale(0, 0.0), -1.0);   // min -> lower
+  EXPECT_DOUBLE_EQ(s.scale(0, 10.0), 1.0);   // max -> upper
+  EXPECT_DOUBLE_EQ(s.scale(0, 2.5), -1.0 + 2.0 * 2.5 / 10.0);
+  EXPECT_DOUBLE_EQ(s.scale(0, 15.0), 2.0);   // svm-scale does not clip
+  EXPECT_DOUBLE_EQ(s.scale(1, 123.0), 0.0);  // min == max: feature omitted -> 0
+  EXPECT_DOUBLE_EQ(s.scale(2, 5.5), 0.0);
+  const RangeScaler t(0.0, 1.0, {-2.0}, {2.0});
+  EXPECT_DOUBLE_EQ(t.scale(0, 1.0), 0.75);
+}
+
+TEST(RangeScaler, ReadsSvmScaleFilesAndRejectsBadOnes) {
+  const RangeScaler s = RangeScaler::load(
+      writeFile("r1.txt", "y\n-1 1\n0 5\nx\n0 1\n1 -3 3\n2 0 0.5\n"));
+  ASSERT_EQ(s.featureCount(), 2);
+  EXPECT_DOUBLE_EQ(s.lower(), 0.0);
+  EXPECT_DOUBLE_EQ(s.scale(0, 0.0), 0.5);
+  EXPECT_DOUBLE_EQ(s.scale(1, 0.25), 0.5);
+  auto err = [](const std::string& text) {
+    try {
+      RangeScaler::load(writeFile("bad.txt", text));
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string p = tempDir() + "/bad.txt";
+  EXPECT_EQ(err("hello\n"), p + ": not an svm-scale range file (no 'x' line)");
+  EXPECT_EQ(err("x\n-1 1\n1 0 nan\n"), p + ": line 3: expected 'index min max' with finite numbers");
+  EXPECT_EQ(err("x\n-1 1\n2 0 1\n"), p + ": line 3: feature index 2 out of order (expected 1)");
+  EXPECT_EQ(err("x\n-1 1\n"), p + ": range file lists no features");
+  EXPECT_EQ(err("x\n"), p + ": truncated range file (no bounds line)");
+}
+
+TEST(SvmClassifier, BatchedDecisionEqualsSvmPredictValues) {
+  const SmallModel& sm = smallModel();
+  SvmClassifier c(sm.model, sm.range, sm.d);
+  ASSERT_TRUE(c.isRbf());
+  svm_model* ref = svm_load_model(sm.model.c_str());
+  ASSERT_NE(ref, nullptr);
+  int labels[2];
+  svm_get_labels(ref, labels);
+  ASSERT_EQ(labels[0], 0);  // the classifier must flip libsvm's sign
+
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 3.0);
+  FeatureMatrix raw(333, sm.d);  // not a multiple of any block size
+  for (int i = 0; i < raw.rows(); ++i)
+    for (int j = 0; j < sm.d; ++j) raw(i, j) = n(rng) * (j + 1);
+  Eigen::VectorXd fast, portable;
+  c.decide(raw, fast);
+  c.setPortableKernel(true);
+  c.decide(raw, portable);
+  c.setPortableKernel(false);
+
+  int agree = 0;
+  for (int i = 0; i < raw.rows(); ++i) {
+    // Independent svm-scale: value -> lower + (upper-lower)(v-min)/(max-min), skip min == max.
+    std::vector<svm_node> nodes;
+    for (int j = 0; j < sm.d; ++j) {
+      const double mn = c.scaler().min()[j], mx = c.scaler().max()[j];
+      if (mn == mx) continue;
+      const double v = raw(i, j) == mn ? -1.0 : raw(i, j) == mx ? 1.0 : -1.0 + 2.0 * (raw(i, j) - mn) / (mx - mn);
+      nodes.push_back({j + 1, v});
+    }
+    nodes.push_back({-1, 0});
+    double dec = 0;
+    svm_predict_values(ref, nodes.data(), &dec);
+    const double expected = -dec;  // first label is 0 (not graspable)
+    const double tol = 1e-5 * (1.0 + c.coefficientSum());
+    EXPECT_NEAR(fast[i], expected, tol) << "row " << i;
+    EXPECT_NEAR(portable[i], expected, tol) << "row " << i;
+    agree += (fast[i] > 0) == (expected > 0);
+    EXPECT_EQ(svm_predict(ref, nodes.data()) > 0, expected > 0);
+  }
+  EXPECT_EQ(agree, raw.rows());
+  // The libsvm fallback path gives the same numbers.
+  FeatureMatrix scaled = raw;
+  c.scaler().apply(scaled);
+  Eigen::VectorXd lib;
+  c.decideWithLibsvm(scaled, lib);
+  EXPECT_LT((lib - fast).cwiseAbs().maxCoeff(), 1e-5 * (1.0 + c.coefficientSum()));
+  svm_free_and_destroy_model(&ref);
+}
+
+TEST(SvmClassifier, RefusesCorruptOrMismatchedFiles) {
+  const SmallModel& sm = smallModel();
+  const std::string text = readFile(sm.model);
+  // Truncated: drop the last support-vector lines.
+  const std::string truncated = writeFile("trunc.svm", text.substr(0, text.size() * 2 / 3));
+  EXPECT_NE(loadError(truncated, sm.range, sm.d).find("(truncated?)"), std::string::npos)
+      << loadError(truncated, sm.range, sm.d);
+  EXPECT_EQ(loadError(writeFile("garbage.svm", "\x7f\x45LF garbage\n"), sm.range, sm.d),
+            tempDir() + "/garbage.svm: unknown header line '\x7f\x45LF' (not a libsvm model?)");
+  std::string nan_text = text;
+  const auto sv = nan_text.find("SV\n");
+  nan_text.replace(nan_text.find(":", sv), 1, ":nan ");
+  EXPECT_NE(loadError(writeFile("nan.svm", nan_text), sm.range, sm.d).find("support vector 1: bad entry"),
+            std::string::npos);
+  // Model uses 6 features; a feature file of 3 does not match it.
+  const std::string r3 = writeFile("r3.txt", "x\n-1 1\n1 0 1\n2 0 1\n3 0 1\n");
+  EXPECT_NE(loadError(sm.model, r3, 3).find("(mismatched model)"), std::string::npos);
+  EXPECT_EQ(loadError(sm.model, sm.range, 8),
+            sm.range + ": lists 6 features but the feature file has 8 (mismatched model)");
+  EXPECT_EQ(loadError(tempDir() + "/missing.svm", sm.range, sm.d),
+            tempDir() + "/missing.svm: cannot open SVM model");
+}

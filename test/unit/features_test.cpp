@@ -1,0 +1,124 @@
+#include "haf_grasp/core/features.hpp"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <sstream>
+
+using namespace haf_grasp;
+
+namespace {
+
+// 4 x 4 window:      col 0 1 2 3
+GridMatrix grid4() {  // row 0
+  GridMatrix h(4, 4);
+  h << 0, 1, 1, 0,  //
+      0, 3, 3, 0,   //
+      0, 3, 3, 0,   //
+      0, 1, 1, 0;
+  return h;
+}
+
+Feature haf(std::vector<Rect> r, std::vector<double> w) {
+  Feature f;
+  f.type = Feature::Type::kHaf;
+  f.regions = std::move(r);
+  f.weights = std::move(w);
+  return f;
+}
+
+Feature shaf(Rect a, Rect g, Rect b) {
+  Feature f;
+  f.type = Feature::Type::kShaf;
+  f.regions = {a, g, b};
+  return f;
+}
+
+}  // namespace
+
+TEST(Features, HafIsWeightedSumOfRegionSums) {
+  // Inner 2x2 (sum 12) against the whole window (sum 16): 1*12 - 0.25*16 = 8.
+  // Three regions: centre cols 1..2 (sum 16), left col 0 (0), right col 3 (0): 16 - 0 - 0.
+  FeatureSet set(4, {haf({{1, 1, 2, 2}, {0, 0, 3, 3}}, {1.0, -0.25}),
+                     haf({{0, 1, 3, 2}, {0, 0, 3, 0}, {0, 3, 3, 3}}, {1.0, -2.0, -2.0}),
+                     haf({{0, 0, 0, 3}, {3, 0, 3, 3}}, {2.0, -1.0})});
+  AccumulatedGrid ah(grid4());
+  double v[3];
+  set.evaluate(ah, 0, 0, v);
+  EXPECT_DOUBLE_EQ(v[0], 8.0);
+  EXPECT_DOUBLE_EQ(v[1], 16.0);
+  EXPECT_DOUBLE_EQ(v[2], 2.0);  // 2*2 - 2
+}
+
+TEST(Features, ShafPositiveAndMinusOneCases) {
+  // Centre column pair higher than both sides: min(g - a, g - b).
+  // Regions (rows 0..3): a = col 0 (sum 0), g = col 1 (sum 8), b = col 3 (sum 0) -> 8.
+  // a = col 1 (8), g = col 2 (8), b = col 3 (0): g is not > a -> -1.
+  // a = col 0 (0), g = col 3 (0), b = col 1 (8) -> -1.
+  FeatureSet set(4, {shaf({0, 0, 3, 0}, {0, 1, 3, 1}, {0, 3, 3, 3}),
+                     shaf({0, 1, 3, 1}, {0, 2, 3, 2}, {0, 3, 3, 3}),
+                     shaf({0, 0, 3, 0}, {0, 3, 3, 3}, {0, 1, 3, 1})});
+  AccumulatedGrid ah(grid4());
+  double v[3];
+  set.evaluate(ah, 0, 0, v);
+  EXPECT_DOUBLE_EQ(v[0], 8.0);
+  EXPECT_DOUBLE_EQ(v[1], -1.0);
+  EXPECT_DOUBLE_EQ(v[2], -1.0);
+  EXPECT_DOUBLE_EQ(shafValue(1.0, 5.0, 2.0), 3.0);
+  EXPECT_DOUBLE_EQ(shafValue(5.0, 5.0, 2.0), -1.0);
+}
+
+TEST(Features, WindowOffsetInsideLargerGrid) {
+  GridMatrix h = GridMatrix::Zero(6, 6);
+  h.block(1, 2, 4, 4) = grid4();
+  AccumulatedGrid ah(h);
+  FeatureSet set(4, {haf({{1, 1, 2, 2}, {0, 0, 3, 3}}, {1.0, -0.25})});
+  double v = 0;
+  set.evaluate(ah, 1, 2, &v);
+  EXPECT_DOUBLE_EQ(v, 8.0);
+  FeatureMatrix batch(2, 1);
+  set.evaluateBatch(ah, {1, 0}, {2, 0}, batch);
+  EXPECT_DOUBLE_EQ(batch(0, 0), 8.0);
+  // Window at (0, 0): inner cells are all 0, the window holds grid4 rows 0..2, cols 0..1 (7).
+  EXPECT_DOUBLE_EQ(batch(1, 0), -0.25 * 7.0);
+  EXPECT_THROW(set.evaluateBatch(ah, {3}, {0}, batch.topRows(1)), std::out_of_range);
+}
+
+TEST(FeatureFile, RoundTripsAndNamesTheBadLine) {
+  FeatureSet set(14, {haf({{3, 3, 10, 10}, {0, 0, 13, 13}}, {1.0, -64.0 / 196.0}),
+                      shaf({4, 2, 9, 4}, {4, 5, 9, 7}, {4, 8, 9, 10})});
+  std::stringstream ss;
+  set.write(ss);
+  const FeatureSet back = FeatureSet::parse(ss, "mem");
+  ASSERT_EQ(back.size(), 2);
+  EXPECT_EQ(back.window(), 14);
+  EXPECT_TRUE(back[0] == set[0]);
+  EXPECT_TRUE(back[1] == set[1]);
+
+  auto message = [](const std::string& text) {
+    std::istringstream in(text);
+    try {
+      FeatureSet::parse(in, "f.txt");
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("garbage\n"), "f.txt:1: not a haf_grasp feature file (expected 'haf_grasp_features 1')");
+  EXPECT_EQ(message("haf_grasp_features 1\nwindow 14\nhaf 1 0 0 20 20 -1 0 0 1 1\n"),
+            "f.txt:3: region 0 0 20 20 is empty or outside the 14x14 window");
+  EXPECT_EQ(message("haf_grasp_features 1\nwindow 14\nhaf 1 0 0 3 3\n"),
+            "f.txt:3: a HAF needs 2 to 4 regions, got 1");
+  EXPECT_EQ(message("haf_grasp_features 1\nwindow 14\nshaf 0 0 1 1  0 1 1 2  0 4 1 5\n"),
+            "f.txt:3: SHAF regions must be disjoint");
+  EXPECT_EQ(message("haf_grasp_features 1\nwindow 14\nshaf 0 0 1 1  0 2 1 3  0 4 2 5\n"),
+            "f.txt:3: SHAF regions must have equal size");
+  EXPECT_EQ(message("haf_grasp_features 1\nwindow 14\nhaf 1 0 0 3 3 nan 0 0 1 1\n"),
+            "f.txt:3: unparseable value");
+  Feature inf_weight = haf({{0, 0, 3, 3}, {0, 0, 1, 1}}, {1.0, std::numeric_limits<double>::infinity()});
+  EXPECT_THROW(FeatureSet(14, {inf_weight}), std::invalid_argument);
+  EXPECT_EQ(message("haf_grasp_features 1\nwindow 14\nhaf 1 0 0 3 3 -1 0 0\n"),
+            "f.txt:3: HAF region needs 'weight r0 c0 r1 c1'");
+  EXPECT_EQ(message("haf_grasp_features 1\nwindow 14\n"), "f.txt:2: no features");
+  EXPECT_THROW(FeatureSet::load("/nonexistent/features.txt"), std::runtime_error);
+}

@@ -1,0 +1,215 @@
+#include "haf_grasp/core/grasp_detector.hpp"
+#include "haf_grasp/io/cloud_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+using namespace haf_grasp;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+const std::string kModelDir = std::string(HAF_SOURCE_DIR) + "/data/model";
+const std::string kRealClouds = std::string(HAF_SHARED_DIR) + "/data/real_clouds";
+
+// Table (z = 0) plus a box of size 2a x 2b x h centred at (cx, cy), rotated by yaw; top and
+// side walls sampled densely, as a depth sensor from above would see them.
+pcl::PointCloud<pcl::PointXYZ> boxScene(double a, double b, double h, double yaw, double cx = 0.0,
+                                        double cy = 0.0) {
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  auto inside = [&](double x, double y) {
+    const double u = c * (x - cx) + s * (y - cy), v = -s * (x - cx) + c * (y - cy);
+    return std::abs(u) <= a && std::abs(v) <= b;
+  };
+  for (double x = -0.2; x <= 0.2; x += 0.004)
+    for (double y = -0.2; y <= 0.2; y += 0.004)
+      if (!inside(x, y)) cloud.push_back(pcl::PointXYZ(x, y, 0.0));
+  auto put = [&](double u, double v, double z) {
+    cloud.push_back(pcl::PointXYZ(static_cast<float>(cx + c * u - s * v),
+                                  static_cast<float>(cy + s * u + c * v), static_cast<float>(z)));
+  };
+  for (double u = -a; u <= a + 1e-9; u += 0.003)
+    for (double v = -b; v <= b + 1e-9; v += 0.003) put(u, v, h);
+  for (double z = 0.0; z < h; z += 0.004) {
+    for (double u = -a; u <= a + 1e-9; u += 0.003) {
+      put(u, -b, z);
+      put(u, b, z);
+    }
+    for (double v = -b; v <= b + 1e-9; v += 0.003) {
+      put(-a, v, z);
+      put(a, v, z);
+    }
+  }
+  cloud.width = static_cast<std::uint32_t>(cloud.size());
+  cloud.height = 1;
+  return cloud;
+}
+
+double rollDistance(double a, double b) {  // distance modulo pi (the gripper is symmetric)
+  double d = std::fmod(std::abs(a - b), kPi);
+  return std::min(d, kPi - d);
+}
+
+GraspDetector detector(DetectorParameters p = DetectorParameters::top()) {
+  return GraspDetector::fromModelDir(kModelDir, p);
+}
+
+}  // namespace
+
+TEST(GraspDetector, RotatedBoxIsGraspedAcrossItsShortSide) {
+  const double yaw = 30.0 * kPi / 180.0;  // short side (2a = 5 cm) along 30 deg
+  const auto cloud = boxScene(0.025, 0.075, 0.06, yaw);
+  const DetectionResult r = detector().detect(cloud);
+  ASSERT_EQ(r.status, DetectionStatus::kOk);
+  ASSERT_FALSE(r.grasps.empty());
+  const Grasp& g = r.grasps.front();
+  EXPECT_LE(rollDistance(g.roll, yaw), 7.5 * kPi / 180.0) << "roll " << g.roll * 180 / kPi;
+  EXPECT_NEAR(std::abs(g.closing.dot(Vec3(std::cos(yaw), std::sin(yaw), 0))), 1.0, 0.01);
+  EXPECT_NEAR(g.center.z(), 0.06, 0.005);      // on the top surface
+  EXPECT_LT(g.center.head<2>().norm(), 0.06);  // on the box
+  EXPECT_NEAR(g.approach.z(), -1.0, 1e-9);
+  EXPECT_NEAR(g.closing.norm(), 1.0, 1e-9);
+  EXPECT_NEAR(g.approach.dot(g.closing), 0.0, 1e-9);
+  EXPECT_NEAR((g.finger_points[1] - g.finger_points[0]).norm(), g.opening_width, 1e-9);
+  EXPECT_NEAR(g.opening_width, 0.10, 1e-9);
+}
+
+TEST(GraspDetector, ResultsDoNotDependOnThreadCount) {
+  const auto cloud = boxScene(0.03, 0.06, 0.08, 0.4, 0.05, -0.03);
+  DetectorParameters p = DetectorParameters::full();
+  p.threads = 1;
+  const DetectionResult one = detector(p).detect(cloud);
+  p.threads = 2;
+  const DetectionResult two = detector(p).detect(cloud);
+  ASSERT_EQ(one.grasps.size(), two.grasps.size());
+  ASSERT_FALSE(one.grasps.empty());
+  for (std::size_t i = 0; i < one.grasps.size(); ++i) {
+    EXPECT_EQ(one.grasps[i].score, two.grasps[i].score);
+    EXPECT_EQ(one.grasps[i].center, two.grasps[i].center);
+    EXPECT_EQ(one.grasps[i].roll, two.grasps[i].roll);
+    EXPECT_EQ(one.grasps[i].tilt, two.grasps[i].tilt);
+  }
+  EXPECT_EQ(one.hypotheses_total, 12 * 3 + 24 * 3 * 2);
+  for (const Grasp& g : one.grasps) {
+    EXPECT_NEAR(g.approach.norm(), 1.0, 1e-9);
+    EXPECT_NEAR(g.approach.dot(g.closing), 0.0, 1e-9);
+    EXPECT_NEAR(std::cos(g.tilt), -g.approach.z(), 1e-9);  // tilt = angle from straight down
+    EXPECT_NEAR(g.opening_width, g.width_fraction * 0.10, 1e-9);
+  }
+}
+
+TEST(GraspDetector, TableFitInCameraFrameGivesTheSameGraspInTheWorld) {
+  const auto world = boxScene(0.025, 0.07, 0.07, 0.0);
+  const DetectionResult ref = detector().detect(world);
+  ASSERT_FALSE(ref.grasps.empty());
+  // A camera 0.8 m away looking down at 50 deg: camera_from_world.
+  Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
+  world_from_camera.linear() =
+      (Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()) *
+       Eigen::AngleAxisd(kPi - 0.87, Eigen::Vector3d::UnitX())).toRotationMatrix();
+  world_from_camera.translation() = Vec3(0.1, -0.55, 0.6);
+  const Eigen::Isometry3d camera_from_world = world_from_camera.inverse();
+  pcl::PointCloud<pcl::PointXYZ> cam;
+  for (const auto& p : world.points) {
+    const Vec3 q = camera_from_world * Vec3(p.x, p.y, p.z);
+    cam.push_back(pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()),
+                                static_cast<float>(q.z())));
+  }
+  DetectorParameters p = DetectorParameters::top();
+  p.fit_table = true;
+  const DetectionResult r = detector(p).detect(cam);
+  ASSERT_FALSE(r.grasps.empty());
+  const Grasp& g = r.grasps.front();
+  const Vec3 center_world = world_from_camera * g.center;
+  const Vec3 approach_world = world_from_camera.linear() * g.approach;
+  const Vec3 closing_world = world_from_camera.linear() * g.closing;
+  EXPECT_NEAR(center_world.z(), 0.07, 0.006);
+  EXPECT_LT(center_world.head<2>().norm(), 0.06);
+  EXPECT_NEAR(approach_world.z(), -1.0, 0.01);
+  EXPECT_NEAR(std::abs(closing_world.x()), 1.0, 0.02);  // across the 5 cm side (x)
+  EXPECT_NEAR(std::abs(ref.grasps.front().closing.x()), 1.0, 0.02);
+}
+
+TEST(GraspDetector, BadInputIsAnErrorNotAnEmptyResult) {
+  const GraspDetector d = detector();
+  pcl::PointCloud<pcl::PointXYZ> empty;
+  try {
+    d.detect(empty);
+    FAIL() << "no error";
+  } catch (const DetectionError& e) {
+    EXPECT_EQ(e.code(), DetectionError::Code::kEmptyCloud);
+  }
+  pcl::PointCloud<pcl::PointXYZ> nans;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int i = 0; i < 50; ++i) nans.push_back(pcl::PointXYZ(nan, nan, nan));
+  try {
+    d.detect(nans);
+    FAIL() << "no error";
+  } catch (const DetectionError& e) {
+    EXPECT_EQ(e.code(), DetectionError::Code::kNoFinitePoints);
+    EXPECT_STREQ(e.what(), "all 50 points are NaN or infinite");
+  }
+  DetectorParameters p = DetectorParameters::top();
+  p.search_center_set = true;
+  p.search_center = Vec3(3.0, 3.0, 0.0);
+  p.search_size = Eigen::Vector2d(0.1, 0.1);
+  try {
+    detector(p).detect(boxScene(0.025, 0.05, 0.05, 0.0));
+    FAIL() << "no error";
+  } catch (const DetectionError& e) {
+    EXPECT_EQ(e.code(), DetectionError::Code::kNoPointsInSearchArea);
+  }
+  // A flat table has no graspable object: a valid run with no grasp (not an invented one).
+  pcl::PointCloud<pcl::PointXYZ> table;
+  for (double x = -0.1; x < 0.1; x += 0.005)
+    for (double y = -0.1; y < 0.1; y += 0.005) table.push_back(pcl::PointXYZ(x, y, 0.0));
+  const DetectionResult r = d.detect(table);
+  EXPECT_TRUE(r.grasps.empty());
+  EXPECT_EQ(r.status, DetectionStatus::kNoGrasp);
+  p = DetectorParameters::top();
+  p.max_time = 0.0;
+  EXPECT_THROW(detector(p), std::invalid_argument);
+  p = DetectorParameters::top();
+  p.width_fractions = {1.5};
+  EXPECT_THROW(detector(p), std::invalid_argument);
+}
+
+TEST(GraspDetector, QualityThresholdStopsEarly) {
+  DetectorParameters p = DetectorParameters::full();
+  p.quality_threshold = 1.0;  // any grasp is good enough
+  p.threads = 1;
+  const DetectionResult r = detector(p).detect(boxScene(0.025, 0.075, 0.06, 0.0));
+  EXPECT_EQ(r.status, DetectionStatus::kThresholdReached);
+  EXPECT_LT(r.hypotheses_done, r.hypotheses_total);
+  ASSERT_FALSE(r.grasps.empty());
+  EXPECT_GE(r.grasps.front().score, 1.0);
+}
+
+// On every real Kinect cloud the top grasp's centre lies over observed object points at
+// least 2 cm above the table.
+TEST(GraspDetector, RealCloudsTopGraspIsOnAnObject) {
+  if (!std::filesystem::exists(kRealClouds)) GTEST_SKIP() << "no " << kRealClouds;
+  const GraspDetector d = detector();
+  for (const char* name : {"pcd1", "pcd2", "pcd3", "plastic_mug2", "table1_kinect", "table2_kinect"}) {
+    SCOPED_TRACE(name);
+    const auto cloud = loadCloud(kRealClouds + "/" + name + ".pcd");
+    const DetectionResult r = d.detect(cloud);
+    ASSERT_FALSE(r.grasps.empty());
+    const Grasp& g = r.grasps.front();
+    int near_object_points = 0;
+    double highest = 0.0;
+    for (const auto& p : cloud.points) {
+      if (!std::isfinite(p.z)) continue;
+      if (std::hypot(p.x - g.center.x(), p.y - g.center.y()) > 0.01) continue;
+      highest = std::max(highest, static_cast<double>(p.z));
+      near_object_points += p.z >= 0.02;
+    }
+    EXPECT_GE(near_object_points, 3);
+    EXPECT_GE(g.center.z(), 0.02);
+    EXPECT_NEAR(g.center.z(), highest, 0.015);  // on the observed top surface
+  }
+}
