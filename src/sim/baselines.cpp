@@ -145,15 +145,14 @@ Proposal CommandMethod::propose(const View& view, Rng&) const {
   std::string first_err;
   std::getline(err, first_err);
   std::remove(err_path.c_str());
-  if (status != 0) {
-    out.error = "detector exited with status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
-                (first_err.empty() ? "" : ": " + first_err);
-    return out;
-  }
+  // A detector may exit non-zero when it finds nothing (haf_detect does) yet print valid
+  // JSON: its grasps count; a non-zero exit without parseable JSON is a detector error.
   try {
     out.grasps = parseDetectorJson(text, view.world_T_camera, opening_);
   } catch (const SimError& e) {
-    out.error = e.what();
+    out.error = status != 0 ? "detector exited with status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+                                  (first_err.empty() ? "" : ": " + first_err)
+                            : std::string(e.what());
   }
   return out;
 }

@@ -70,6 +70,9 @@ class HighestTopGrasp : public GraspMethod {
 /// ({"grasps": [{"center", "approach", "closing", "opening_width", ...}]}) from stdout.
 /// Grasps are in the frame of the PCD (camera frame), as haf_detect reports them, unless
 /// the JSON has "frame": "world" or "table"; they are transformed to the world frame.
+/// A non-zero exit status with valid JSON on stdout is accepted (haf_detect exits non-zero
+/// when it finds no grasp); without valid JSON it is a detector error, recorded per round.
+/// A detector that takes only the cloud can be wrapped: cmd:"sh -c 'haf_detect \"$0\" --fit-table'".
 class CommandMethod : public GraspMethod {
  public:
   CommandMethod(std::string command, double default_opening) : command_(std::move(command)), opening_(default_opening) {}
