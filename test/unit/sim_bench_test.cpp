@@ -1,0 +1,212 @@
+// Benchmark harness and haf_sim CLI: determinism, the cmd protocol, failed rounds recorded,
+// exit codes and one-line messages on bad input.
+#include "haf_grasp/sim/benchmark.hpp"
+#include "haf_grasp/sim/error.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+using namespace haf_grasp;
+using namespace haf_grasp::sim;
+
+namespace {
+
+GripperParameters generic() { return loadGripper(std::string(HAF_SOURCE_DIR) + "/config/grippers/generic_8cm.yaml"); }
+
+/// Drops timing fields, which are the only non-deterministic part of the results.
+nlohmann::json withoutTimes(nlohmann::json j) {
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end();) {
+      const std::string k = it.key();
+      if (k.size() > 3 && (k.substr(k.size() - 3) == "_ms" || k.substr(k.size() - 2) == "_s")) {
+        it = j.erase(it);
+      } else {
+        *it = withoutTimes(*it);
+        ++it;
+      }
+    }
+  } else if (j.is_array()) {
+    for (auto& e : j) e = withoutTimes(e);
+  }
+  return j;
+}
+
+struct CliRun {
+  int status = 0;
+  std::string output;
+};
+
+CliRun run(const std::string& args) {
+  const std::string cmd = std::string(HAF_SIM_BIN) + " " + args + " 2>&1";
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  CliRun r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof(buf), pipe)) > 0) r.output.append(buf, n);
+  const int status = ::pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string tempDir(const std::string& name) {
+  const std::string dir = std::string(::testing::TempDir()) + "/" + name;
+  ::mkdir(dir.c_str(), 0755);
+  return dir;
+}
+
+void writeText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+const char* kTetra =
+    "solid t\nfacet normal 0 0 1\n outer loop\n vertex 0 0 0\n vertex 0.05 0 0\n vertex 0 0.05 0\n endloop\nendfacet\n"
+    "facet normal 0 0 1\n outer loop\n vertex 0 0 0\n vertex 0.05 0 0\n vertex 0 0 0.05\n endloop\nendfacet\n"
+    "facet normal 0 0 1\n outer loop\n vertex 0 0 0\n vertex 0 0.05 0\n vertex 0 0 0.05\n endloop\nendfacet\n"
+    "facet normal 0 0 1\n outer loop\n vertex 0.05 0 0\n vertex 0 0.05 0\n vertex 0 0 0.05\n endloop\nendfacet\nendsolid t\n";
+
+}  // namespace
+
+TEST(SimBench, SameSeedSameResults) {
+  BenchmarkParameters p;
+  p.scene.type = SceneType::kPile;
+  p.scene.num_objects = 3;
+  p.rounds = 2;
+  p.seed = 4;
+  p.threads = 2;
+  const ObjectSet set = ObjectSet::fromSpec("procedural:box,cylinder");
+  const std::vector<std::shared_ptr<const GraspMethod>> methods = {std::make_shared<HighestTopGrasp>(0.08),
+                                                                   std::make_shared<RandomTopGrasp>(0.08)};
+  const GraspJudge judge(generic());
+  const DepthSensor sensor;
+  const BenchmarkResult a = runBenchmark(set, methods, judge, sensor, p);
+  p.threads = 1;  // the schedule must not change the outcome
+  const BenchmarkResult b = runBenchmark(set, methods, judge, sensor, p);
+  const auto ja = withoutTimes(nlohmann::json::parse(benchmarkJson(a, p, "g")));
+  const auto jb = withoutTimes(nlohmann::json::parse(benchmarkJson(b, p, "g")));
+  EXPECT_EQ(ja["rounds"], jb["rounds"]);
+  EXPECT_EQ(ja["methods"], jb["methods"]);
+  ASSERT_EQ(a.rounds.size(), 4u);
+  for (const auto& r : a.rounds) {
+    EXPECT_GE(r.objects_placed, 2) << r.method;
+    EXPECT_FALSE(r.stop_reason.empty());
+    EXPECT_GE(static_cast<int>(r.attempts.size()), 1);
+  }
+  // The same scene seeds for both methods.
+  EXPECT_EQ(a.rounds[0].scene_seed, a.rounds[2].scene_seed);
+}
+
+TEST(SimBench, HighestClearsASingleSmallBox) {
+  BenchmarkParameters p;
+  p.scene.type = SceneType::kSingle;
+  p.rounds = 3;
+  p.seed = 1;
+  // Boxes of 3-12 cm: those under the 8 cm opening in some horizontal direction are graspable.
+  const BenchmarkResult r = runBenchmark(ObjectSet::fromSpec("procedural:box"), {std::make_shared<HighestTopGrasp>(0.08)},
+                                         GraspJudge(generic()), DepthSensor(), p);
+  EXPECT_GE(r.summaries[0].successes, 1);
+  EXPECT_GT(r.summaries[0].dr, 0.0);
+  EXPECT_LE(r.summaries[0].gsr, 1.0);
+}
+
+TEST(SimBench, CommandProtocolAndDetectorFailures) {
+  const std::string dir = tempDir("sim_bench_cmd");
+  // A test detector (a shell script, not a real one): it checks that it was given a PCD and a
+  // camera pose file, then prints one top grasp in haf_detect's JSON at the table centre.
+  const std::string script = dir + "/detector.sh";
+  writeText(script,
+            "#!/bin/sh\n"
+            "head -c 11 \"$1\" | grep -q '# .PCD v0.7' || exit 3\n"
+            "grep -q world_T_camera \"$2\" || exit 4\n"
+            "echo '{\"frame\": \"world\", \"grasps\": [{\"score\": 1, \"center\": [0, 0, 0.5], \"approach\": [0, 0, -1],"
+            " \"closing\": [1, 0, 0], \"opening_width\": 0.08}]}'\n");
+  ::chmod(script.c_str(), 0755);
+  BenchmarkParameters p;
+  p.scene.type = SceneType::kSingle;
+  p.rounds = 2;
+  p.work_dir = dir;
+  const std::vector<std::shared_ptr<const GraspMethod>> methods = {std::make_shared<CommandMethod>(script, 0.08),
+                                                                   std::make_shared<CommandMethod>("false", 0.08)};
+  const BenchmarkResult r = runBenchmark(ObjectSet::fromSpec("procedural:sphere"), methods, GraspJudge(generic()), DepthSensor(), p);
+  ASSERT_EQ(r.rounds.size(), 4u);
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_FALSE(r.rounds[i].attempts.empty()) << r.rounds[i].error;
+    EXPECT_EQ(r.rounds[i].attempts[0].grasp.center, Eigen::Vector3d(0, 0, 0.5));
+    EXPECT_EQ(r.rounds[i].stop_reason, "consecutive_failures");  // that grasp is in the air above the object
+  }
+  for (int i = 2; i < 4; ++i) {
+    EXPECT_EQ(r.rounds[i].stop_reason, "detector_error");  // recorded, not dropped
+    EXPECT_NE(r.rounds[i].error.find("status 1"), std::string::npos) << r.rounds[i].error;
+  }
+  EXPECT_EQ(r.summaries[1].rounds, 2);
+}
+
+TEST(SimBench, CameraFrameGraspsAreTransformed) {
+  Eigen::Isometry3d world_T_camera = lookAt(Eigen::Vector3d(0, 0, 1), Eigen::Vector3d::Zero());
+  const auto grasps = parseDetectorJson(
+      "{\"grasps\": [{\"center\": [0, 0, 0.9], \"approach\": [0, 0, 1], \"closing\": [1, 0, 0]}]}", world_T_camera, 0.07);
+  ASSERT_EQ(grasps.size(), 1u);
+  EXPECT_TRUE(grasps[0].center.isApprox(Eigen::Vector3d(0, 0, 0.1), 1e-12));
+  EXPECT_TRUE(grasps[0].approach.isApprox(Eigen::Vector3d(0, 0, -1), 1e-12));
+  EXPECT_DOUBLE_EQ(grasps[0].opening_width, 0.07);
+  EXPECT_THROW(parseDetectorJson("{\"grasps\": [{\"center\": [0, 0]}]}", world_T_camera, 0.07), SimError);
+}
+
+TEST(SimCli, BadInputGivesDistinctExitCodesAndOneLine) {
+  const std::string dir = tempDir("sim_cli_bad");
+  const std::string meshes = tempDir("sim_cli_bad/meshes");
+  writeText(meshes + "/flat.obj", "v 0 0 0\nv 0.05 0 0\nv 0 0.05 0\nf 1 2 3\n");
+  writeText(meshes + "/masses.tsv", "name\tmass_kg\nflat\t0.1\n");
+  CliRun r = run("scene --type pile --objects " + meshes + " --out " + dir + "/s.json");
+  EXPECT_EQ(r.status, static_cast<int>(SimErrorCode::kBadMesh)) << r.output;
+  EXPECT_NE(r.output.find("flat.obj"), std::string::npos) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+
+  const std::string nomass = tempDir("sim_cli_bad/nomass");
+  writeText(nomass + "/tetra.stl", kTetra);
+  writeText(nomass + "/masses.tsv", "name\tmass_kg\nother\t0.1\n");
+  r = run("scene --type pile --objects " + nomass + " --out " + dir + "/s.json");
+  EXPECT_EQ(r.status, static_cast<int>(SimErrorCode::kMissingMass)) << r.output;
+  EXPECT_NE(r.output.find("'tetra'"), std::string::npos) << r.output;
+
+  r = run("scene --type pile --objects procedural --n 0 --out " + dir + "/s.json");
+  EXPECT_EQ(r.status, static_cast<int>(SimErrorCode::kNoObjects)) << r.output;
+
+  r = run("scene --type packed --objects procedural:flat --n 60 --out " + dir + "/s.json");
+  EXPECT_EQ(r.status, static_cast<int>(SimErrorCode::kUnsettleable)) << r.output;
+
+  r = run("scene --type heap --objects procedural --out " + dir + "/s.json");
+  EXPECT_EQ(r.status, static_cast<int>(SimErrorCode::kBadInput)) << r.output;
+  EXPECT_NE(r.output.find("unknown scene type 'heap'"), std::string::npos) << r.output;
+
+  r = run("judge --scene " + dir + "/absent.json --grasp {}");
+  EXPECT_EQ(r.status, static_cast<int>(SimErrorCode::kIo)) << r.output;
+  EXPECT_NE(r.output.find("absent.json"), std::string::npos) << r.output;
+
+  r = run("bench --scene pile");
+  EXPECT_EQ(r.status, 2) << r.output;
+}
+
+TEST(SimCli, SceneRenderJudgeRoundTrip) {
+  const std::string dir = tempDir("sim_cli_ok");
+  CliRun r = run("scene --type single --objects procedural:box --seed 3 --out " + dir + "/s.json");
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = run("render --scene " + dir + "/s.json --out " + dir + "/views --views 2 --seed 1");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* f : {"/views/view0.pcd", "/views/view1.pcd", "/views/view0_camera.json", "/views/scene.json"}) {
+    struct stat st;
+    EXPECT_EQ(::stat((dir + f).c_str(), &st), 0) << f;
+  }
+  r = run("judge --scene " + dir + "/s.json --grasp '{\"center\": [0.3, 0.3, 0.05], \"approach\": [0, 0, -1], \"closing\": [1, 0, 0]}'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(r.output)["result"], "empty");
+}
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
