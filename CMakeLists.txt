@@ -36,6 +36,23 @@ function(haf_add_ros_free_library name)
   target_compile_options(${name} PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/cmake/ros_free_guard.hpp)
 endfunction()
 
+# Self-check of the guard: Debian puts ROS headers in /usr/include, so the guard (not the
+# include path) is what keeps ROS out of the core. Make sure it really rejects them.
+if(EXISTS /usr/include/ros/ros.h AND NOT HAF_GUARD_CHECKED)
+  try_compile(HAF_GUARD_LEAKS ${CMAKE_BINARY_DIR}/ros_guard_probe
+    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cmake/ros_include_probe.cpp
+    COMPILE_DEFINITIONS -include ${CMAKE_CURRENT_SOURCE_DIR}/cmake/ros_free_guard.hpp
+    CXX_STANDARD 17)
+  try_compile(HAF_GUARD_CONTROL ${CMAKE_BINARY_DIR}/ros_guard_control
+    SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cmake/ros_include_probe.cpp CXX_STANDARD 17)
+  if(HAF_GUARD_LEAKS)
+    message(FATAL_ERROR "cmake/ros_free_guard.hpp no longer rejects <ros/ros.h>")
+  elseif(NOT HAF_GUARD_CONTROL)
+    message(WARNING "<ros/ros.h> does not compile even without the guard: guard not verified")
+  endif()
+  set(HAF_GUARD_CHECKED ON CACHE INTERNAL "ROS guard verified")
+endif()
+
 include(cmake/haf_core.cmake)
 option(HAF_BUILD_SIM "Build the simulation library and haf_sim" ON)
 option(HAF_BUILD_ROS "Build the ROS nodes" ON)

@@ -49,3 +49,19 @@ if(CATKIN_ENABLE_TESTING)
     add_dependencies(haf_detect_cli_test haf_detect)
   endif()
 endif()
+
+# Benchmark (not part of the tests; `make bench`).
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(detect_bench EXCLUDE_FROM_ALL bench/detect_bench.cpp)
+  target_link_libraries(detect_bench PRIVATE haf_grasp_core benchmark::benchmark)
+  target_compile_definitions(detect_bench PRIVATE HAF_SHARED_DIR="${HAF_SHARED_DIR}"
+    HAF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+endif()
+
+install(TARGETS haf_grasp_core haf_grasp_training haf_detect haf_train
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/haf_grasp/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY data/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/data)

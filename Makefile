@@ -1,0 +1,52 @@
+# haf_grasp developer entry points. See README.md.
+#   make demo   install missing packages, build, detect grasps on a cloud, write out/demo.png
+#   make test   install missing packages, build, run every test
+#   make bench  detection benchmark on the shared Kinect clouds (numbers in README.md)
+#   make model  retrain data/model from scratch (command and seed in data/model/MANIFEST.md)
+SHELL := /bin/bash
+ROOT := $(abspath $(dir $(lastword $(MAKEFILE_LIST))))
+WS := $(ROOT)/.ws
+SHARED ?= $(abspath $(ROOT)/../shared)
+BUILD_TYPE ?= Release
+JOBS ?= 2
+# Debian's ROS tools need Debian's python3 (a pyenv python3 on PATH lacks catkin_pkg).
+export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
+BIN := $(WS)/devel/lib/haf_grasp
+CATKIN := cd $(WS) && catkin_make -j$(JOBS) -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+  -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DHAF_SHARED_DIR=$(SHARED) -DCATKIN_ENABLE_TESTING=ON
+
+.PHONY: deps build demo test bench model clean
+
+deps:
+	@bash $(ROOT)/scripts/install_deps.sh
+
+build: deps
+	@mkdir -p $(WS)/src && ln -sfn $(ROOT) $(WS)/src/haf_grasp
+	@$(CATKIN) > $(WS)/build.log 2>&1 || { tail -n 60 $(WS)/build.log; echo "build failed (full log: $(WS)/build.log)"; exit 1; }
+	@echo "built: $(BIN)"
+
+demo: build
+	@mkdir -p $(ROOT)/out
+	@if [ -f $(SHARED)/data/real_clouds/table1_kinect.pcd ]; then \
+	  cloud=$(SHARED)/data/real_clouds/table1_kinect.pcd; else cloud=$(ROOT)/data/demo/synthetic_scene.pcd; fi; \
+	echo "haf_detect $$cloud --top 5 --png out/demo.png"; \
+	$(BIN)/haf_detect $$cloud --top 5 --png $(ROOT)/out/demo.png > $(ROOT)/out/demo.json; rc=$$?; \
+	cat $(ROOT)/out/demo.json; echo "wrote out/demo.json and out/demo.png"; exit $$rc
+
+test: build
+	@rm -rf $(WS)/build/test_results
+	@$(CATKIN) run_tests > $(WS)/test.log 2>&1 || { tail -n 80 $(WS)/test.log; exit 1; }
+	@grep -E "^\[ *(RUN|OK|FAILED|PASSED|SKIPPED) *\]|Failure|Expected|Which is" $(WS)/test.log | grep -v "^\[ *RUN" || true
+	@catkin_test_results $(WS)/build/test_results || { echo "some tests failed (log: $(WS)/test.log)"; /usr/bin/python3 $(ROOT)/scripts/test_summary.py $(WS)/build/test_results; exit 1; }
+	@/usr/bin/python3 $(ROOT)/scripts/test_summary.py $(WS)/build/test_results
+
+bench: build
+	@$(CATKIN) detect_bench > $(WS)/bench_build.log 2>&1 || { tail -n 40 $(WS)/bench_build.log; exit 1; }
+	$(BIN)/detect_bench --benchmark_repetitions=7 --benchmark_report_aggregates_only=true
+
+model: build
+	cd $(ROOT) && $(BIN)/haf_train first-model --out data/model --seed 1 --train-scenes 240 \
+	  --test-scenes 60 --candidates 3000 --features 60 --max-train 5000
+
+clean:
+	rm -rf $(WS) $(ROOT)/out

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs the Debian packages haf_grasp needs, if any is missing (idempotent, fast when all
+# are present). Run as root on Debian 12.
+set -euo pipefail
+packages=(
+  build-essential cmake catkin python3-catkin-pkg
+  libeigen3-dev libpcl-dev libsvm-dev libpng-dev nlohmann-json3-dev libyaml-cpp-dev
+  libbullet-dev libgtest-dev googletest libbenchmark-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "install_deps: installing ${missing[*]}"
+if [ "$(id -u)" -ne 0 ]; then
+  echo "install_deps: missing packages and not root; run: sudo apt-get install ${missing[*]}" >&2
+  exit 1
+fi
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -q
+apt-get install -y -q --no-install-recommends "${missing[@]}"
