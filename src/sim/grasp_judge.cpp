@@ -156,6 +156,7 @@ JudgeResult GraspJudge::judge(const Scene& scene, const Grasp& grasp) const {
   }
 
   // 2. Close with force, lift and hold in the dynamic world.
+  pp.polyhedral_contacts = true;
   PhysicsWorld world(scene, pp, /*dynamic_objects=*/true);
   const Eigen::Isometry3d grasp_pose = gripperPose(result.insertion);
   Eigen::Isometry3d palm_pose = grasp_pose;

@@ -52,19 +52,20 @@ std::vector<Eigen::Vector3d> simplifyHull(const std::vector<Eigen::Vector3d>& po
   return chosen;
 }
 
-std::unique_ptr<btCollisionShape> makeObjectShape(const ObjectModel& model, double margin,
+std::unique_ptr<btCollisionShape> makeObjectShape(const ObjectModel& model, double margin, bool polyhedral,
                                                   std::vector<std::unique_ptr<btCollisionShape>>& children) {
-  // Every hull gets polyhedral features, so that contacts are found by separating axes and
-  // face clipping: whole contact patches, stable when an object is squeezed between fingers
-  // (GJK's one point per step lets squeezed objects squirt out). The separating-axis test is
-  // quadratic in the edges, so detailed hulls are first reduced to kMaxHullVertices.
+  // With polyhedral features, contacts are found by separating axes and face clipping: whole
+  // contact patches, stable when an object is squeezed between fingers (GJK's one point per
+  // step lets squeezed objects squirt out). The separating-axis test is quadratic in the
+  // edges, so detailed hulls are reduced to kMaxHullVertices (always, so that settling and
+  // grasping see the same geometry).
   auto compound = std::make_unique<btCompoundShape>(true, static_cast<int>(model.convex_parts.size()));
   for (const auto& part : model.convex_parts) {
     auto hull = std::make_unique<btConvexHullShape>();
     for (const auto& v : simplifyHull(part, kMaxHullVertices)) hull->addPoint(btVector3(v.x(), v.y(), v.z()), false);
     hull->setMargin(margin);
     hull->recalcLocalAabb();
-    hull->initializePolyhedralFeatures();
+    if (polyhedral) hull->initializePolyhedralFeatures();
     btTransform identity;
     identity.setIdentity();
     compound->addChildShape(identity, hull.get());
@@ -86,14 +87,14 @@ PhysicsWorld::PhysicsWorld(const Scene& scene, const PhysicsParameters& params, 
   world_->getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
   // Separating-axis test + polygon clipping for polyhedra: whole contact patches instead of
   // GJK's one point per step, which lets squeezed boxes rock and slip.
-  world_->getDispatchInfo().m_enableSatConvex = true;
+  world_->getDispatchInfo().m_enableSatConvex = params.polyhedral_contacts;
 
   const double table_thickness = 0.05;
   Eigen::Isometry3d table_pose = Eigen::Isometry3d::Identity();
   table_pose.translation() = Eigen::Vector3d(0, 0, -table_thickness / 2);
   auto table_shape = std::make_unique<btBoxShape>(btVector3(scene.table_half_size, scene.table_half_size, table_thickness / 2));
   table_shape->setMargin(0.004);  // Bullet's default 4 cm would exceed the half thickness
-  table_shape->initializePolyhedralFeatures();
+  if (params.polyhedral_contacts) table_shape->initializePolyhedralFeatures();
   btRigidBody* table = addBody(std::move(table_shape), 0.0, table_pose);
   table->setFriction(params.table_friction);
   table->setUserIndex(kBodyTable);
@@ -101,13 +102,13 @@ PhysicsWorld::PhysicsWorld(const Scene& scene, const PhysicsParameters& params, 
     const auto& h = obstacle.half_extents;
     auto shape = std::make_unique<btBoxShape>(btVector3(h.x(), h.y(), h.z()));
     shape->setMargin(std::min(0.004, 0.5 * h.minCoeff()));
-    shape->initializePolyhedralFeatures();
+    if (params.polyhedral_contacts) shape->initializePolyhedralFeatures();
     btRigidBody* body = addBody(std::move(shape), 0.0, obstacle.pose);
     body->setFriction(params.table_friction);
     body->setUserIndex(kBodyObstacle);
   }
   for (const auto& object : scene.objects) {
-    btRigidBody* body = addBody(makeObjectShape(*object.model, params.collision_margin, shapes_),
+    btRigidBody* body = addBody(makeObjectShape(*object.model, params.collision_margin, params.polyhedral_contacts, shapes_),
                                 dynamic_objects ? object.model->mass : 0.0, object.pose);
     body->setFriction(params.object_friction);
     body->setUserIndex(object.id);

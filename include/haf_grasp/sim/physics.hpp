@@ -33,6 +33,9 @@ struct PhysicsParameters {
   double object_friction = 0.6;    ///< Coulomb coefficient (Bullet multiplies the two bodies')
   double table_friction = 0.6;
   double collision_margin = 0.0005; ///< [m] hull margin (Bullet's default 4 cm is far too big for household objects)
+  /// Separating-axis contacts with face clipping between hulls: whole contact patches, needed
+  /// when fingers squeeze an object; several times slower, so settling leaves it off (GJK).
+  bool polyhedral_contacts = false;
 };
 
 class PhysicsWorld {
@@ -72,10 +75,10 @@ class PhysicsWorld {
   std::vector<std::unique_ptr<btTypedConstraint>> constraints_;
 };
 
-/// Collision shape of a model: a compound of its convex parts, each with polyhedral
+/// Collision shape of a model: a compound of its convex parts, optionally with polyhedral
 /// features (separating-axis contacts); hulls of more than 48 vertices are reduced to 48 by
 /// farthest-point sampling (an inner approximation, within a few millimetres for our objects).
-std::unique_ptr<btCollisionShape> makeObjectShape(const ObjectModel& model, double margin,
+std::unique_ptr<btCollisionShape> makeObjectShape(const ObjectModel& model, double margin, bool polyhedral,
                                                   std::vector<std::unique_ptr<btCollisionShape>>& children);
 
 /// At most @p max_vertices of @p points, spread by farthest-point sampling (deterministic).
