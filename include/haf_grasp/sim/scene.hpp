@@ -60,7 +60,7 @@ struct SceneParameters {
   int num_objects = 5;               ///< objects to place (single: always 1)
   double workspace_half = 0.15;      ///< [m] objects are placed in [-w, w]^2
   double time_step = 1.0 / 240.0;    ///< [s] fixed Bullet step
-  double max_settle_time = 8.0;      ///< [s] simulated; not at rest by then => kUnsettleable
+  double max_settle_time = 20.0;     ///< [s] simulated, per settling phase; not at rest by then => kUnsettleable
   double rest_linear_speed = 0.005;  ///< [m/s] every object slower than this ...
   double rest_angular_speed = 0.05;  ///< [rad/s] ... and this counts as at rest
   double basket_height = 0.12;       ///< [m] wall height of the basket scene
