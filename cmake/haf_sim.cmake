@@ -31,7 +31,6 @@ target_compile_definitions(haf_grasp_sim PUBLIC BT_USE_DOUBLE_PRECISION)
 target_link_libraries(haf_grasp_sim PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   ${HAF_BULLET_F64_LIBRARIES} ${YAML_CPP_LIBRARIES} PNG::PNG Threads::Threads)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/cli/haf_sim_main.cpp)
 add_executable(haf_sim src/sim/cli/haf_sim_main.cpp)
 target_link_libraries(haf_sim PRIVATE haf_grasp_sim)
 # The in-process `haf` method needs the core detector; without it haf_sim offers cmd:"haf_detect ...".
@@ -45,20 +44,14 @@ install(TARGETS haf_grasp_sim haf_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-endif()
 install(DIRECTORY config/grippers DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/config)
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t sim_mesh_test sim_scene_test sim_sensor_test sim_judge_test sim_bench_test)
-    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/unit/${t}.cpp)
-      catkin_add_gtest(${t} test/unit/${t}.cpp)
-      target_link_libraries(${t} haf_grasp_sim)
-      target_compile_definitions(${t} PRIVATE HAF_SHARED_DIR="${HAF_SHARED_DIR}"
-        HAF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-      if(TARGET haf_sim)
-        target_compile_definitions(${t} PRIVATE HAF_SIM_BIN="$<TARGET_FILE:haf_sim>")
-        add_dependencies(${t} haf_sim)
-      endif()
-    endif()
+  foreach(t sim_scene_test sim_sensor_test sim_judge_test sim_bench_test)
+    catkin_add_gtest(${t} test/unit/${t}.cpp)
+    target_link_libraries(${t} haf_grasp_sim)
+    target_compile_definitions(${t} PRIVATE HAF_SHARED_DIR="${HAF_SHARED_DIR}"
+      HAF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" HAF_SIM_BIN="$<TARGET_FILE:haf_sim>")
+    add_dependencies(${t} haf_sim)  # sim_bench_test runs the CLI
   endforeach()
 endif()

@@ -161,7 +161,17 @@ BenchmarkResult runBenchmark(const ObjectSet& objects, const std::vector<std::sh
   auto worker = [&](int id) {
     for (int task = next++; task < tasks; task = next++) {
       const int m = task / params.rounds, r = task % params.rounds;
-      result.rounds[task] = runRound(objects, *methods[m], judge, sensor, params, r, id);
+      try {
+        result.rounds[task] = runRound(objects, *methods[m], judge, sensor, params, r, id);
+      } catch (const std::exception& e) {  // e.g. a view file that cannot be written
+        RoundRecord failed;
+        failed.method = methods[m]->name();
+        failed.round = r;
+        failed.scene_seed = roundSeed(params.seed, r);
+        failed.stop_reason = "error";
+        failed.error = e.what();
+        result.rounds[task] = failed;
+      }
     }
   };
   const int n_threads = std::max(1, std::min(params.threads, tasks));

@@ -15,6 +15,10 @@ namespace sim {
 
 namespace {
 
+/// [m] pad gap below which the fingers count as closed on nothing: the slider limits stop
+/// them 1 mm apart, and the limit is soft by a few hundredths of a millimetre.
+constexpr double kClosedGap = 0.002;
+
 /// Deepest penetration [m] (>= 0) of @p probe at @p pose into any body of @p world.
 /// Bullet's contactTest() misses deep overlaps between convex hulls, so every convex
 /// (child) shape is tested directly with GJK-EPA after an AABB check.
@@ -234,7 +238,7 @@ JudgeResult GraspJudge::judge(const Scene& scene, const Grasp& grasp) const {
   }
   for (const auto& entry : touching) result.touched_ids.push_back(entry.first);
   // Fully closed fingers hold nothing, whatever one of them may have pushed aside.
-  if (result.touched_ids.empty() || result.final_opening < 0.001) {
+  if (result.touched_ids.empty() || result.final_opening < kClosedGap) {
     result.outcome = GraspOutcome::kEmpty;
     return result;
   }

@@ -43,7 +43,7 @@ struct RoundRecord {
   int objects_placed = 0;
   int objects_removed = 0;
   std::vector<AttemptRecord> attempts;
-  std::string stop_reason;          ///< cleared, no_grasp, consecutive_failures, max_attempts, detector_error, scene_error, resettle_error
+  std::string stop_reason;          ///< cleared, no_grasp, consecutive_failures, max_attempts, detector_error, scene_error, resettle_error, error
   std::string error;                ///< message for the *_error stop reasons
   double generate_ms = 0, total_ms = 0;
   DepthImage first_view;            ///< kept for the report's scene images (empty otherwise)
