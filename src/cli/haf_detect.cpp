@@ -8,13 +8,12 @@
 #include <string>
 #include <vector>
 
-#ifndef HAF_GRASP_DEFAULT_MODEL_DIR
-#define HAF_GRASP_DEFAULT_MODEL_DIR "data/model"
-#endif
-
 namespace {
 
 using namespace haf_grasp;
+
+// The package's model folder, set by the build (cmake/haf_core.cmake); --model overrides it.
+constexpr const char* kDefaultModelDir = HAF_GRASP_DEFAULT_MODEL_DIR;
 
 // Exit codes (documented in README.md).
 enum Exit {
@@ -52,7 +51,7 @@ double number(const std::string& flag, const std::string& v) {
 }
 
 int run(const std::vector<std::string>& args) {
-  std::string cloud_path, png_path, model_dir = HAF_GRASP_DEFAULT_MODEL_DIR, profile = "top";
+  std::string cloud_path, png_path, model_dir = kDefaultModelDir, profile = "top";
   DetectorParameters p = DetectorParameters::top();
   bool fit_table = false, have_center = false;
   Vec3 center = Vec3::Zero();

@@ -246,8 +246,12 @@ HypothesisGrids GraspDetector::run(const Prepared& prep, const Hypothesis& h,
     const Cell best = pickBestCell(out.evaluation, &mask);
     if (!best.valid()) break;
     Grasp g;
+    // Integer part: eq. 5. Fraction (tie-break among equal eq. 5 values, e.g. across rolls):
+    // first the length of the run of maxima (the paper's robustness criterion), then the
+    // weighted SVM margin; t/(1+t) keeps it in [0.5, 1).
     const double m = weighted_margin(best.row, best.col) / total;
-    g.score = out.evaluation(best.row, best.col) + m / (1.0 + m);
+    const double t = best.run + m / (1.0 + m);
+    g.score = out.evaluation(best.row, best.col) + t / (1.0 + t);
     grid.cornerCenter(best.row, best.col, g.center);
     g.approach = approach;
     g.closing = closing;

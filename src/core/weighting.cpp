@@ -66,7 +66,7 @@ Cell pickBestCell(const IndicatorGrid& v, const std::vector<unsigned char>* mask
       const int len = end - c + 1;
       if (len > longest) {
         longest = len;
-        pick = {r, (c + end) / 2};
+        pick = {r, (c + end) / 2, len};
       }
       c = end + 1;
     }
@@ -83,7 +83,7 @@ Cell pickBestCell(const IndicatorGrid& v, const std::vector<unsigned char>* mask
       const int len = end - r + 1;
       if (len > longest) {
         longest = len;
-        pick = {(r + end) / 2, c};
+        pick = {(r + end) / 2, c, len};
       }
       r = end + 1;
     }

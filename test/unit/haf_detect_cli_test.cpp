@@ -85,7 +85,11 @@ TEST(HafDetectCli, PrintsJsonGraspsForAGoodCloud) {
                           "width_fraction", "opening_width"})
     EXPECT_TRUE(g.contains(key)) << key;
   EXPECT_NEAR(g["center"][2].template get<double>(), 0.06, 0.01);
-  EXPECT_NEAR(std::abs(g["closing"][0].template get<double>()), 1.0, 0.05);  // across the 4 cm side
+  // On the box, closing horizontally (the roll itself is covered by grasp_detector_test).
+  EXPECT_LE(std::abs(g["center"][0].template get<double>()), 0.025);
+  EXPECT_LE(std::abs(g["center"][1].template get<double>()), 0.065);
+  EXPECT_NEAR(g["closing"][2].template get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(g["approach"][2].template get<double>(), -1.0, 1e-9);
   EXPECT_TRUE(j["timing_ms"].contains("total"));
   EXPECT_GT(std::filesystem::file_size(dir() + "/out.png"), 1000u);
 }

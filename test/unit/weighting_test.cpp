@@ -41,6 +41,7 @@ TEST(Weighting, PicksMiddleOfLongestRunOfMaxima) {
   Cell c = pickBestCell(v);
   EXPECT_EQ(c.row, 4);
   EXPECT_EQ(c.col, 5);
+  EXPECT_EQ(c.run, 5);
   // A longer run down a column wins.
   for (int r = 0; r < 6; ++r) v(r, 0) = 7;
   c = pickBestCell(v);

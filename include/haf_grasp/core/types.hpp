@@ -17,7 +17,7 @@ using Vec3 = Eigen::Vector3d;
 /// One parallel-jaw grasp hypothesis. Every vector is in the frame of the cloud
 /// that was passed to the detector (the "input frame").
 struct Grasp {
-  double score = 0.0;           ///< eq. 5 weighted indicator count; fractional part = SVM-margin tie-break
+  double score = 0.0;           ///< integer part: eq. 5 value; fraction: tie-break (run length, SVM margin)
   Vec3 center = Vec3::Zero();   ///< [m] tool centre point: on the top surface between the fingers
   std::array<Vec3, 2> finger_points{{Vec3::Zero(), Vec3::Zero()}};  ///< [m] open fingertips, center -/+ closing*opening/2
   Vec3 approach = Vec3(0, 0, -1);  ///< unit; the direction the gripper moves toward the object

@@ -37,6 +37,7 @@ void weightValues(const IndicatorGrid& indicator, const IndicatorGrid& values,
 
 struct Cell {
   int row = -1, col = -1;
+  int run = 0;  ///< length of the run of maxima the cell is the middle of
   bool valid() const { return row >= 0; }
 };
 

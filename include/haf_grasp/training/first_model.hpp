@@ -45,8 +45,8 @@ Dataset generateDataset(std::uint64_t seed, const DatasetParameters& params);
 FeatureMatrix computeFeatures(const Dataset& data, const FeatureSet& features);
 
 struct TrainParameters {
-  std::vector<double> c_grid{1, 4, 16, 64};
-  std::vector<double> gamma_factors{0.25, 0.5, 1, 2};  ///< gamma = factor / feature count
+  std::vector<double> c_grid{16, 64, 256, 1024, 4096};
+  std::vector<double> gamma_factors{0.5, 1, 2, 4};  ///< gamma = factor / feature count
   int folds = 3;
   int cv_examples = 3000;   ///< examples used for the grid search
   int max_train = 6000;     ///< examples used for the final model
