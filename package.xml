@@ -17,6 +17,8 @@
   <depend>libsvm-dev</depend>
   <depend>nlohmann-json-dev</depend>
   <depend>libpng-dev</depend>
+  <depend>bullet</depend>
+  <depend>yaml-cpp</depend>
 
   <test_depend>gtest</test_depend>
   <test_depend>benchmark</test_depend>
