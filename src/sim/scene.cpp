@@ -67,7 +67,7 @@ void placePacked(Scene& scene, const std::vector<std::shared_ptr<const ObjectMod
     const Eigen::Vector3d h = model->halfExtents();
     const double r = std::hypot(h.x(), h.y()) + 0.01;
     bool placed = false;
-    for (int attempt = 0; attempt < 300 && !placed; ++attempt) {
+    for (int attempt = 0; attempt < 1000 && !placed; ++attempt) {
       const double lim = std::max(0.0, half - r * 0.5);
       const Eigen::Vector2d xy(rng.uniform(-lim, lim), rng.uniform(-lim, lim));
       bool free = true;
@@ -84,7 +84,7 @@ void placePacked(Scene& scene, const std::vector<std::shared_ptr<const ObjectMod
     }
     if (!placed)
       throw SimError(SimErrorCode::kUnsettleable, "packed scene: cannot place object '" + model->name +
-                                                      "' without contact after 300 attempts (too many or too large objects)");
+                                                      "' without contact after 1000 attempts (too many or too large objects)");
   }
 }
 
@@ -212,7 +212,7 @@ Scene generateScene(const ObjectSet& objects, const SceneParameters& params, std
     }
     case SceneType::kPacked: {
       for (int i = 0; i < n; ++i) chosen.push_back(objects.pick(rng));
-      placePacked(scene, chosen, w + 0.05, rng, {});
+      placePacked(scene, chosen, w + 0.1, rng, {});  // 50 cm square: room for books and pads
       settleScene(scene, params);
       break;
     }
