@@ -13,7 +13,8 @@ JOBS ?= 2
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 BIN := $(WS)/devel/lib/haf_grasp
 CATKIN := cd $(WS) && catkin_make -j$(JOBS) -DPYTHON_EXECUTABLE=/usr/bin/python3 \
-  -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DHAF_SHARED_DIR=$(SHARED) -DCATKIN_ENABLE_TESTING=ON
+  -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) -DHAF_SHARED_DIR=$(SHARED) -DCATKIN_ENABLE_TESTING=ON \
+  $(EXTRA_CMAKE_ARGS)
 
 .PHONY: deps build demo test bench model clean
 

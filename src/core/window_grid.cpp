@@ -60,12 +60,24 @@ WindowGrid buildWindowGrid(const std::vector<Eigen::Vector3f>& table_points,
   HeightGrid::Parameters gp;
   gp.cell_size = cell;
   HeightGrid grid(rows, cols, out.origin_x, out.origin_y, gp);
-  const Eigen::Matrix3f rt = rot.transpose().cast<float>();
-  const Eigen::Vector3f of = origin.cast<float>();
-  const float sxf = static_cast<float>(sx);
+  // Hot loop (every point, every hypothesis): fold rotation, origin, x scale and the cell
+  // size into one affine map to fractional cell coordinates. Points are finite (prepare()).
+  const Eigen::Matrix3d rt = rot.transpose();
+  const double inv = 1.0 / cell;
+  const Eigen::Vector3f cx = (rt.row(0).transpose() * sx * inv).cast<float>();
+  const Eigen::Vector3f cy = (rt.row(1).transpose() * inv).cast<float>();
+  const Eigen::Vector3f cz = rt.row(2).transpose().cast<float>();
+  const float ox = static_cast<float>((rt.row(0).dot(origin) * sx + out.origin_x) * inv);
+  const float oy = static_cast<float>((rt.row(1).dot(origin) + out.origin_y) * inv);
+  const float oz = static_cast<float>(rt.row(2).dot(origin));
+  GridMatrix& cells = grid.heights();
+  const float fcols = static_cast<float>(cols), frows = static_cast<float>(rows);
   for (const auto& p : table_points) {
-    const Eigen::Vector3f g = rt * (p - of);
-    grid.addPoint(g.x() * sxf, g.y(), g.z());
+    const float fc = cx.dot(p) - ox;
+    const float fr = cy.dot(p) - oy;
+    if (!(fc >= 0.0f && fr >= 0.0f && fc < fcols && fr < frows)) continue;
+    float& v = cells(static_cast<int>(fr), static_cast<int>(fc));
+    v = std::max(v, cz.dot(p) - oz);
   }
   out.occupied.assign(static_cast<std::size_t>(rows) * cols, 0);
   float zmin = std::numeric_limits<float>::infinity();

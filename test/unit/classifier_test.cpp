@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <random>
 #include <sstream>
 
@@ -149,11 +150,19 @@ TEST(SvmClassifier, BatchedDecisionEqualsSvmPredictValues) {
   FeatureMatrix raw(333, sm.d);  // not a multiple of any block size
   for (int i = 0; i < raw.rows(); ++i)
     for (int j = 0; j < sm.d; ++j) raw(i, j) = n(rng) * (j + 1);
-  Eigen::VectorXd fast, portable;
+  Eigen::VectorXd fast;
   c.decide(raw, fast);
-  c.setPortableKernel(true);
-  c.decide(raw, portable);
-  c.setPortableKernel(false);
+  std::vector<std::pair<const char*, Eigen::VectorXd>> impls;
+  for (auto impl : {DotKernel::Impl::kPortable, DotKernel::Impl::kAvx2, DotKernel::Impl::kAvx512}) {
+    if (!DotKernel::supported(impl)) continue;
+    c.setKernelImplementation(impl);
+    impls.emplace_back(impl == DotKernel::Impl::kPortable ? "portable"
+                       : impl == DotKernel::Impl::kAvx2   ? "avx2" : "avx512",
+                       Eigen::VectorXd());
+    c.decide(raw, impls.back().second);
+  }
+  c.setKernelImplementation(DotKernel::Impl::kAuto);
+  std::cout << "kernel in use: " << DotKernel::implementation() << "\n";
 
   int agree = 0;
   for (int i = 0; i < raw.rows(); ++i) {
@@ -171,7 +180,7 @@ TEST(SvmClassifier, BatchedDecisionEqualsSvmPredictValues) {
     const double expected = -dec;  // first label is 0 (not graspable)
     const double tol = 1e-5 * (1.0 + c.coefficientSum());
     EXPECT_NEAR(fast[i], expected, tol) << "row " << i;
-    EXPECT_NEAR(portable[i], expected, tol) << "row " << i;
+    for (const auto& [name, values] : impls) EXPECT_NEAR(values[i], expected, tol) << name << " row " << i;
     agree += (fast[i] > 0) == (expected > 0);
     EXPECT_EQ(svm_predict(ref, nodes.data()) > 0, expected > 0);
   }

@@ -60,8 +60,8 @@ class RangeScaler {
 };
 
 /// libsvm two-class model, evaluated in-process. Loads the model once; RBF models are
-/// evaluated in batches: one single-precision GEMM for all window/support-vector dot products,
-/// then a fused exp-and-sum per window (decision values equal svm_predict_values up to float
+/// evaluated in batches: single-precision SIMD passes for all window/support-vector dot
+/// products, then a fused exp-and-sum per window (decision values equal svm_predict_values up to float
 /// rounding, |error| < 1e-4 * (1 + sum|coef|) in practice; see classifier_test). Other kernels
 /// go through libsvm row by row.
 class SvmClassifier : public Classifier {
@@ -83,8 +83,8 @@ class SvmClassifier : public Classifier {
   const RangeScaler& scaler() const { return scaler_; }
   int supportVectorCount() const { return static_cast<int>(sv_.rows()); }
   double coefficientSum() const { return coef_.abs().sum(); }
-  /// Use the portable dot-product kernel instead of the AVX2 one (for tests).
-  void setPortableKernel(bool portable) { dots_.setPortable(portable); }
+  /// Forces one kernel implementation (tests compare them against libsvm).
+  void setKernelImplementation(DotKernel::Impl impl) { dots_.setImplementation(impl); }
   bool isRbf() const { return rbf_; }
 
  private:

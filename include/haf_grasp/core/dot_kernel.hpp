@@ -1,7 +1,7 @@
-// Batched dot products of many feature vectors with all support vectors: the inner loop of
-// the RBF classifier. Chooses an AVX2/FMA kernel at run time when the CPU has it (the build
-// itself targets baseline x86-64), a portable one otherwise; both give the same values up to
-// float summation order.
+// Batched dot products of many feature vectors with all support vectors, and the RBF sums on
+// top of them: the inner loops of the classifier. The kernel is chosen at run time (the build
+// itself targets baseline x86-64): AVX-512F, else AVX2+FMA, else portable C++. All give the
+// same values up to float summation order.
 #pragma once
 
 #include <vector>
@@ -29,15 +29,19 @@ class DotKernel {
   void rbfSums(const float* dots, int n, const float* coef, const float* neg_g_sq, float two_g,
                const float* g_x_sq, double* out) const;
 
-  /// Which implementation dotProducts() uses ("avx2" or "portable").
+  enum class Impl { kAuto, kPortable, kAvx2, kAvx512 };
+  /// True if this CPU can run `impl` (kAuto and kPortable always).
+  static bool supported(Impl impl);
+  /// The implementation kAuto resolves to on this CPU: "avx512", "avx2" or "portable".
   static const char* implementation();
-  /// Forces the portable kernel (tests compare the two).
-  void setPortable(bool portable) { force_portable_ = portable; }
+  /// Forces one implementation (tests compare them); unsupported ones fall back to kAuto.
+  void setImplementation(Impl impl) { impl_ = supported(impl) ? impl : Impl::kAuto; }
 
  private:
   int m_ = 0, mp_ = 0, d_ = 0;
   std::vector<float> st_;  // d x mp, k-major
-  bool force_portable_ = false;
+  Impl impl_ = Impl::kAuto;
+  Impl resolved() const;
 };
 
 }  // namespace haf_grasp
