@@ -1,5 +1,7 @@
 #include "haf_grasp/core/classifier.hpp"
 
+#include "test_util.hpp"
+
 #include <gtest/gtest.h>
 #include <svm.h>
 
@@ -16,12 +18,8 @@ using namespace haf_grasp;
 namespace {
 
 std::string tempDir() {
-  static const std::string dir = [] {
-    auto p = std::filesystem::temp_directory_path() / ("haf_classifier_test_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(p);
-    return p.string();
-  }();
-  return dir;
+  static const std::string d = test::scratchDir("haf_classifier_test");
+  return d;
 }
 
 void quiet(const char*) {}
@@ -77,9 +75,7 @@ const SmallModel& smallModel() {
 }
 
 std::string writeFile(const std::string& name, const std::string& text) {
-  const std::string path = tempDir() + "/" + name;
-  std::ofstream(path) << text;
-  return path;
+  return test::writeFile(tempDir(), name, text);
 }
 
 std::string readFile(const std::string& path) {

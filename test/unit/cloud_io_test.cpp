@@ -1,5 +1,7 @@
 #include "haf_grasp/io/cloud_io.hpp"
 
+#include "test_util.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -10,18 +12,12 @@ using namespace haf_grasp;
 namespace {
 
 std::string dir() {
-  static const std::string d = [] {
-    auto p = std::filesystem::temp_directory_path() / ("haf_cloud_io_test_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(p);
-    return p.string();
-  }();
+  static const std::string d = test::scratchDir("haf_cloud_io_test");
   return d;
 }
 
 std::string write(const std::string& name, const std::string& bytes) {
-  const std::string p = dir() + "/" + name;
-  std::ofstream(p, std::ios::binary) << bytes;
-  return p;
+  return test::writeFile(dir(), name, bytes);
 }
 
 const char* kHeader =

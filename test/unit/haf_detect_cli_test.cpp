@@ -1,4 +1,6 @@
 // Runs the haf_detect executable: exit codes, one-line errors and the JSON it prints.
+#include "test_util.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -17,11 +19,7 @@ struct CliRun {
 };
 
 std::string dir() {
-  static const std::string d = [] {
-    auto p = std::filesystem::temp_directory_path() / ("haf_cli_test_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(p);
-    return p.string();
-  }();
+  static const std::string d = haf_grasp::test::scratchDir("haf_cli_test");
   return d;
 }
 
@@ -42,9 +40,7 @@ CliRun run(const std::string& args) {
 }
 
 std::string write(const std::string& name, const std::string& text) {
-  const std::string p = dir() + "/" + name;
-  std::ofstream(p) << text;
-  return p;
+  return haf_grasp::test::writeFile(dir(), name, text);
 }
 
 std::string pcd(const std::vector<std::array<float, 3>>& pts) {
