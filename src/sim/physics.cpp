@@ -10,6 +10,7 @@ namespace sim {
 
 namespace {
 constexpr int kMaxHullVertices = 48;
+constexpr double kDetailedMargin = 0.003;  // [m]
 }  // namespace
 
 btTransform toBullet(const Eigen::Isometry3d& pose) {
@@ -31,41 +32,39 @@ Eigen::Isometry3d fromBullet(const btTransform& t) {
   return pose;
 }
 
-std::vector<Eigen::Vector3d> simplifyHull(const std::vector<Eigen::Vector3d>& points, int max_vertices) {
-  if (static_cast<int>(points.size()) <= max_vertices) return points;
-  // Farthest-point sampling, started at the point farthest from the centroid: deterministic
-  // and spread over the whole hull, so the simplified hull stays close to the original.
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& p : points) centroid += p;
-  centroid /= static_cast<double>(points.size());
-  std::vector<double> dist(points.size());
-  std::size_t first = 0;
-  for (std::size_t i = 0; i < points.size(); ++i)
-    if ((points[i] - centroid).squaredNorm() > (points[first] - centroid).squaredNorm()) first = i;
-  std::vector<Eigen::Vector3d> chosen{points[first]};
-  for (std::size_t i = 0; i < points.size(); ++i) dist[i] = (points[i] - points[first]).squaredNorm();
-  while (static_cast<int>(chosen.size()) < max_vertices) {
-    const std::size_t next = static_cast<std::size_t>(std::max_element(dist.begin(), dist.end()) - dist.begin());
-    chosen.push_back(points[next]);
-    for (std::size_t i = 0; i < points.size(); ++i) dist[i] = std::min(dist[i], (points[i] - points[next]).squaredNorm());
-  }
-  return chosen;
-}
-
 std::unique_ptr<btCollisionShape> makeObjectShape(const ObjectModel& model, double margin, bool polyhedral,
                                                   std::vector<std::unique_ptr<btCollisionShape>>& children) {
-  // With polyhedral features, contacts are found by separating axes and face clipping: whole
-  // contact patches, stable when an object is squeezed between fingers (GJK's one point per
-  // step lets squeezed objects squirt out). The separating-axis test is quadratic in the
-  // edges, so detailed hulls are reduced to kMaxHullVertices (always, so that settling and
-  // grasping see the same geometry).
+  // Two contact paths, chosen per hull (both measured on squeezed objects, see doc/simulation.md):
+  //  - simple hulls (<= kMaxHullVertices: boxes, cylinders, segments) get polyhedral features,
+  //    so pairs of them meet by separating axes and face clipping: whole contact patches;
+  //    with GJK's one point per step, squeezed cylinders squirt out sideways.
+  //  - detailed hulls (spheres, scanned meshes) keep GJK: clipping their many near-coplanar
+  //    faces let fingers sink through them. GJK is reliable only while the overlap stays
+  //    within the margins, so the hull is shrunk by up to kDetailedMargin (clamped for thin
+  //    parts) and inflated back by the same margin: same surface, slightly rounded edges.
   auto compound = std::make_unique<btCompoundShape>(true, static_cast<int>(model.convex_parts.size()));
   for (const auto& part : model.convex_parts) {
     auto hull = std::make_unique<btConvexHullShape>();
-    for (const auto& v : simplifyHull(part, kMaxHullVertices)) hull->addPoint(btVector3(v.x(), v.y(), v.z()), false);
-    hull->setMargin(margin);
-    hull->recalcLocalAabb();
-    if (polyhedral) hull->initializePolyhedralFeatures();
+    if (static_cast<int>(part.size()) <= kMaxHullVertices) {
+      for (const auto& v : part) hull->addPoint(btVector3(v.x(), v.y(), v.z()), false);
+      hull->setMargin(margin);
+      hull->recalcLocalAabb();
+      if (polyhedral) hull->initializePolyhedralFeatures();
+    } else {
+      std::vector<double> coords;
+      for (const auto& v : part) coords.insert(coords.end(), {v.x(), v.y(), v.z()});
+      btConvexHullComputer computer;
+      const double shrink =
+          computer.compute(coords.data(), 3 * sizeof(double), static_cast<int>(part.size()), kDetailedMargin, 0.3);
+      if (shrink > 1e-5 && computer.vertices.size() >= 4) {
+        for (int i = 0; i < computer.vertices.size(); ++i) hull->addPoint(computer.vertices[i], false);
+        hull->setMargin(shrink);
+      } else {
+        for (const auto& v : part) hull->addPoint(btVector3(v.x(), v.y(), v.z()), false);
+        hull->setMargin(margin);
+      }
+      hull->recalcLocalAabb();
+    }
     btTransform identity;
     identity.setIdentity();
     compound->addChildShape(identity, hull.get());

@@ -61,30 +61,37 @@ void placeDropped(Scene& scene, const std::vector<std::shared_ptr<const ObjectMo
 }
 
 /// Upright objects at random non-touching places (discs around their xy bounding boxes).
-void placePacked(Scene& scene, const std::vector<std::shared_ptr<const ObjectModel>>& models, double half, Rng& rng,
+/// An object that finds no free place is replaced by another draw from the set (at most 10
+/// draws per slot), so large books do not make a whole scene fail.
+void placePacked(Scene& scene, const ObjectSet& objects, int count, double half, Rng& rng,
                  std::vector<Eigen::Vector3d> taken /* x, y, radius */) {
-  for (const auto& model : models) {
-    const Eigen::Vector3d h = model->halfExtents();
-    const double r = std::hypot(h.x(), h.y()) + 0.01;
+  for (int slot = 0; slot < count; ++slot) {
     bool placed = false;
-    for (int attempt = 0; attempt < 1000 && !placed; ++attempt) {
-      const double lim = std::max(0.0, half - r * 0.5);
-      const Eigen::Vector2d xy(rng.uniform(-lim, lim), rng.uniform(-lim, lim));
-      bool free = true;
-      for (const auto& t : taken) free = free && (xy - t.head<2>()).norm() > r + t.z();
-      if (!free) continue;
-      SceneObject o;
-      o.id = static_cast<int>(scene.objects.size());
-      o.model = model;
-      o.pose = makePose(Eigen::Quaterniond(Eigen::AngleAxisd(rng.uniform(0, 2 * M_PI), Eigen::Vector3d::UnitZ())),
-                        Eigen::Vector3d(xy.x(), xy.y(), h.z() + 0.002));
-      scene.objects.push_back(o);
-      taken.emplace_back(xy.x(), xy.y(), r);
-      placed = true;
+    std::string last;
+    for (int draw = 0; draw < 10 && !placed; ++draw) {
+      const auto model = objects.pick(rng);
+      last = model->name;
+      const Eigen::Vector3d h = model->halfExtents();
+      const double r = std::hypot(h.x(), h.y()) + 0.01;
+      for (int attempt = 0; attempt < 200 && !placed; ++attempt) {
+        const double lim = std::max(0.0, half - r * 0.5);
+        const Eigen::Vector2d xy(rng.uniform(-lim, lim), rng.uniform(-lim, lim));
+        bool free = true;
+        for (const auto& t : taken) free = free && (xy - t.head<2>()).norm() > r + t.z();
+        if (!free) continue;
+        SceneObject o;
+        o.id = static_cast<int>(scene.objects.size());
+        o.model = model;
+        o.pose = makePose(Eigen::Quaterniond(Eigen::AngleAxisd(rng.uniform(0, 2 * M_PI), Eigen::Vector3d::UnitZ())),
+                          Eigen::Vector3d(xy.x(), xy.y(), h.z() + 0.002));
+        scene.objects.push_back(o);
+        taken.emplace_back(xy.x(), xy.y(), r);
+        placed = true;
+      }
     }
     if (!placed)
-      throw SimError(SimErrorCode::kUnsettleable, "packed scene: cannot place object '" + model->name +
-                                                      "' without contact after 1000 attempts (too many or too large objects)");
+      throw SimError(SimErrorCode::kUnsettleable, "packed scene: cannot place object " + std::to_string(slot + 1) + " ('" + last +
+                                                      "' and 9 other draws) without contact (too many or too large objects)");
   }
 }
 
@@ -211,8 +218,7 @@ Scene generateScene(const ObjectSet& objects, const SceneParameters& params, std
       break;
     }
     case SceneType::kPacked: {
-      for (int i = 0; i < n; ++i) chosen.push_back(objects.pick(rng));
-      placePacked(scene, chosen, w + 0.1, rng, {});  // 50 cm square: room for books and pads
+      placePacked(scene, objects, n, w + 0.1, rng, {});  // 50 cm square: room for books and pads
       settleScene(scene, params);
       break;
     }
@@ -237,9 +243,8 @@ Scene generateScene(const ObjectSet& objects, const SceneParameters& params, std
       t.pose = makePose(Eigen::Quaterniond(Eigen::AngleAxisd(rng.uniform(0, 2 * M_PI), Eigen::Vector3d::UnitZ())),
                         Eigen::Vector3d(0, 0, 2 * base_half.z() + top->halfExtents().z() + 0.003));
       scene.objects.push_back(t);
-      for (int i = 2; i < n; ++i) chosen.push_back(objects.pick(rng));
       const double base_r = std::hypot(base_half.x(), base_half.y());
-      placePacked(scene, chosen, w + 0.1, rng, {Eigen::Vector3d(0, 0, base_r + 0.01)});
+      placePacked(scene, objects, n - 2, w + 0.1, rng, {Eigen::Vector3d(0, 0, base_r + 0.01)});
       settleScene(scene, params);
       break;
     }

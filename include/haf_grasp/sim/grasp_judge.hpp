@@ -36,7 +36,7 @@ struct JudgeParameters {
   double hold_time = 1.0;            ///< [s]
   double held_height = 0.10;         ///< [m] an object this much higher than before is held
   double time_step = 1.0 / 240.0;    ///< [s]
-  int solver_iterations = 50;        ///< a squeezed object is a stiff chain (palm-finger-object-finger-palm)
+  int solver_iterations = 100;       ///< a squeezed object is a stiff chain (palm-finger-object-finger-palm)
 };
 
 struct JudgeResult {

@@ -75,14 +75,11 @@ class PhysicsWorld {
   std::vector<std::unique_ptr<btTypedConstraint>> constraints_;
 };
 
-/// Collision shape of a model: a compound of its convex parts, optionally with polyhedral
-/// features (separating-axis contacts); hulls of more than 48 vertices are reduced to 48 by
-/// farthest-point sampling (an inner approximation, within a few millimetres for our objects).
+/// Collision shape of a model: a compound of its convex parts. Hulls of at most 48 vertices
+/// get polyhedral features when @p polyhedral (separating-axis contacts) and margin @p margin;
+/// larger hulls use GJK with a 3 mm margin taken inside the hull.
 std::unique_ptr<btCollisionShape> makeObjectShape(const ObjectModel& model, double margin, bool polyhedral,
                                                   std::vector<std::unique_ptr<btCollisionShape>>& children);
-
-/// At most @p max_vertices of @p points, spread by farthest-point sampling (deterministic).
-std::vector<Eigen::Vector3d> simplifyHull(const std::vector<Eigen::Vector3d>& points, int max_vertices);
 
 btTransform toBullet(const Eigen::Isometry3d& pose);
 Eigen::Isometry3d fromBullet(const btTransform& t);
