@@ -20,6 +20,25 @@
   <depend>bullet</depend>
   <depend>yaml-cpp</depend>
 
+  <!-- ROS 1 layer: messages, grasp_server / grasp_client nodes, rviz markers -->
+  <build_depend>message_generation</build_depend>
+  <exec_depend>message_runtime</exec_depend>
+  <depend>roscpp</depend>
+  <depend>actionlib</depend>
+  <depend>actionlib_msgs</depend>
+  <depend>std_msgs</depend>
+  <depend>std_srvs</depend>
+  <depend>geometry_msgs</depend>
+  <depend>sensor_msgs</depend>
+  <depend>visualization_msgs</depend>
+  <depend>tf2</depend>
+  <depend>tf2_ros</depend>
+  <depend>tf2_eigen</depend>
+  <depend>rosbag</depend>
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>rviz</exec_depend>
+
+  <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>benchmark</test_depend>
 </package>

@@ -6,6 +6,11 @@ packages=(
   build-essential cmake catkin python3-catkin-pkg
   libeigen3-dev libpcl-dev libsvm-dev libpng-dev nlohmann-json3-dev libyaml-cpp-dev
   libbullet-dev libgtest-dev googletest libbenchmark-dev
+  ros-base-dev ros-message-generation ros-message-runtime libactionlib-dev libactionlib-msgs-dev
+  libsensor-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev libstd-srvs-dev
+  libtf2-ros-dev libtf2-eigen-dev librosbag-dev librostest-dev python3-rostest python3-roslaunch
+  python3-rosbag python3-actionlib python3-actionlib-msgs python3-sensor-msgs
+  python3-geometry-msgs python3-std-srvs rviz xvfb xauth
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,33 @@
+# Parameters of the grasp_server node (private namespace). Units: metres, seconds.
+# Change at run time: `rosparam set /grasp_server/<name> <value>` (or `rosparam load` a file),
+# then `rosservice call /grasp_server/reload_parameters` (invalid values are refused).
+
+# REQUIRED. Default grasp frame: z axis = table normal (up), table top at z = 0. Goals with an
+# empty grasp_frame use it; clouds in other frames are transformed into it with tf2.
+base_frame: base_link
+# [s] longest wait for the transform cloud frame -> grasp frame (then the goal aborts, TF_ERROR).
+tf_timeout: 0.5
+# Model folder (features.txt, range.txt, model.svm); "" = the package's data/model.
+model_dir: ""
+
+# Defaults for goals that leave the field zero/empty.
+profile: top                # top: 12 rolls, tilt 0; full: tilts 0/20/40 deg x widths 1, 1/2, 1/3
+max_grasps: 10              # grasps returned, best first
+search_size_x: 0.0          # [m] search area along the grasp frame x; 0 = automatic
+search_size_y: 0.0          # [m] along y; 0 = automatic
+max_auto_search_size: 0.60  # [m] cap of each side of the automatic search area
+min_center_height: 0.02     # [m] grasp centres lower than this above the table are not tested
+max_opening_width: 0.10     # [m] fully open gripper (the model was trained for 0.10)
+threads: 0                  # detector worker threads; 0 = all cores
+
+# Topic and PCD-path inputs (goals carry their own max_time / threshold).
+max_time: 10.0              # [s] time budget; best-so-far after it
+quality_threshold: 0.0      # stop at this score (<= 0: search everything)
+cloud_topic: ""             # "" = off; else detect on every cloud on this topic (queue 1)
+cloud_fit_table: false      # topic / PCD input: estimate the table plane instead of using tf
+pcd_frame: ""               # frame of clouds read via ~pcd_path; "" = base_frame
+
+# rviz markers on ~markers (only computed while someone subscribes).
+publish_markers: true
+marker_grippers: 5               # gripper markers drawn, best in red
+marker_bar_height_per_unit: 0.001  # [m] evaluation-bar length per unit of eq. 5 value (69 = max)

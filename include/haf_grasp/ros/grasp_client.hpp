@@ -1,0 +1,52 @@
+// The grasp_client node: sends one cloud (from a PCD file, a bag or a topic) to the
+// calc_grasps action and prints the result as JSON on stdout.
+#pragma once
+
+#include "haf_grasp/ros/grasp_msg.hpp"
+
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+
+#include <string>
+
+namespace haf_grasp {
+
+/// Private parameters (all optional except one cloud source):
+///   ~pcd (path), or ~bag (path) with ~bag_topic ("" = first PointCloud2 topic) and ~bag_index
+///   (0 = first message), or ~topic (waits up to ~wait [s] for one message);
+///   ~frame_id (frame of a PCD's points, default "base_link"), ~grasp_frame, ~fit_table,
+///   ~profile, ~max_grasps, ~max_time [s] (default 10), ~quality_threshold, ~search_center
+///   ([x, y, z] m, sets use_search_center), ~search_size ([sx, sy] m), ~server_wait [s] (10),
+///   ~keep_alive (false: exit after the result; true: keep running, e.g. for rviz).
+/// The cloud sent is also published, latched, on ~cloud (for rviz).
+class GraspClient {
+ public:
+  /// @throw std::runtime_error on missing/contradictory parameters.
+  GraspClient(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+  /// Loads the cloud, sends the goal, waits, prints the JSON result.
+  /// @return 0 if the goal succeeded with at least one grasp, 8 if it succeeded without one,
+  ///         1 if it was aborted/preempted or the server/cloud was unavailable.
+  int run();
+
+  /// The goal that run() sends (exposed for tests).
+  CalcGraspsGoal makeGoal(const sensor_msgs::PointCloud2& cloud) const;
+
+  /// First PointCloud2 on `topic` ("" = any) at position `index` in a bag.
+  /// @throw std::runtime_error if the bag cannot be read or has no such message.
+  static sensor_msgs::PointCloud2 cloudFromBag(const std::string& path, const std::string& topic,
+                                               int index);
+
+ private:
+  sensor_msgs::PointCloud2 loadCloud();
+
+  ros::NodeHandle nh_, pnh_;
+  std::string pcd_, bag_, bag_topic_, topic_, frame_id_ = "base_link", grasp_frame_, profile_;
+  int bag_index_ = 0, max_grasps_ = 0;
+  bool fit_table_ = false, use_search_center_ = false, keep_alive_ = false;
+  ros::Publisher cloud_pub_;
+  double wait_ = 10.0, max_time_ = 10.0, quality_threshold_ = 0.0, server_wait_ = 10.0;
+  std::vector<double> search_center_, search_size_;
+};
+
+}  // namespace haf_grasp

@@ -1,0 +1,87 @@
+// The grasp_server node: action "calc_grasps" (haf_grasp/CalcGrasps), plus the convenience
+// inputs of the original package (a cloud topic and a PCD path topic), rviz markers and a
+// parameter-reload service. All detection work is done by haf_grasp_core.
+#pragma once
+
+#include "haf_grasp/ros/grasp_msg.hpp"
+#include "haf_grasp/core/classifier.hpp"
+#include "haf_grasp/core/features.hpp"
+#include "haf_grasp/core/grasp_detector.hpp"
+#include "haf_grasp/ros/parameters.hpp"
+
+#include <actionlib/server/simple_action_server.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/String.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <string>
+
+namespace haf_grasp {
+
+/// Serves haf_grasp/CalcGrasps on `calc_grasps` (in the node's namespace).
+///
+/// Goal policy: one goal runs at a time (actionlib::SimpleActionServer). A new goal preempts the
+/// running one: the running goal ends PREEMPTED (status PREEMPTED, best grasps so far) within one
+/// hypothesis (a few ms), then the new goal starts. A cancel does the same.
+/// Every goal ends: SUCCEEDED (OK, NO_GRASP, TIMEOUT, THRESHOLD_REACHED), PREEMPTED, or ABORTED
+/// with a status and a message saying why (bad cloud, tf timeout, bad field, no table...).
+///
+/// Topics: publishes ~markers (visualization_msgs/MarkerArray), ~best_grasp (haf_grasp/Grasp)
+/// and ~result (haf_grasp/CalcGraspsResult) for every detection; subscribes to ~pcd_path
+/// (std_msgs/String: detect on a PCD file) and, if ~cloud_topic is set, to that cloud topic.
+/// Service ~reload_parameters (std_srvs/Trigger) re-reads the private parameters (and the model
+/// if model_dir changed); invalid values are refused and the old ones kept.
+class GraspServer {
+ public:
+  /// @throw std::runtime_error if a parameter is missing/invalid or the model cannot be loaded.
+  GraspServer(ros::NodeHandle nh, ros::NodeHandle pnh);
+  ~GraspServer();
+
+  GraspServer(const GraspServer&) = delete;
+  GraspServer& operator=(const GraspServer&) = delete;
+
+ private:
+  using ActionServer = actionlib::SimpleActionServer<CalcGraspsAction>;
+  struct Model {
+    std::string dir;
+    FeatureSet features;
+    std::shared_ptr<const Classifier> classifier;
+  };
+  struct Outcome;
+
+  static std::shared_ptr<const Model> loadModel(const std::string& dir);
+  Outcome calculate(const CalcGraspsGoal& goal, const std::atomic<bool>* cancel);
+  CalcGraspsGoal defaultGoal(const ServerParameters& p) const;
+  void execute(const CalcGraspsGoalConstPtr& goal);
+  void preemptRequested();
+  bool reloadParameters(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  void cloudCallback(const sensor_msgs::PointCloud2ConstPtr& msg);
+  void pcdCallback(const std_msgs::StringConstPtr& msg);
+  void publish(const Outcome& outcome);
+
+  ros::NodeHandle nh_, pnh_;
+  mutable std::mutex config_mutex_;  // guards params_ and model_
+  ServerParameters params_;
+  std::shared_ptr<const Model> model_;
+  tf2_ros::Buffer tf_buffer_;
+  tf2_ros::TransformListener tf_listener_;
+  std::atomic<bool> cancel_{false};
+  ros::Publisher markers_pub_, best_pub_, result_pub_;
+  ros::ServiceServer reload_srv_;
+  // Topic / PCD requests run on their own queue and thread so that a long detection there does
+  // not delay preemption of an action goal.
+  ros::CallbackQueue topic_queue_;
+  ros::NodeHandle topic_nh_, topic_pnh_;
+  ros::Subscriber cloud_sub_, pcd_sub_;
+  std::unique_ptr<ros::AsyncSpinner> topic_spinner_;
+  std::unique_ptr<ActionServer> server_;
+};
+
+}  // namespace haf_grasp

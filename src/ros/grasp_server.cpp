@@ -1,0 +1,380 @@
+#include "haf_grasp/ros/grasp_server.hpp"
+
+#include "haf_grasp/io/cloud_io.hpp"
+#include "haf_grasp/ros/conversions.hpp"
+#include "haf_grasp/ros/markers.hpp"
+
+#include <tf2_eigen/tf2_eigen.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace haf_grasp {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// A goal field that makes the request impossible (aborts with BAD_INPUT).
+struct BadGoal : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Status + message of an aborted goal.
+struct Abort : std::runtime_error {
+  Abort(uint8_t s, const std::string& m) : std::runtime_error(m), status(s) {}
+  uint8_t status;
+};
+
+std::string modelDirOrDefault(const std::string& dir) {
+  return dir.empty() ? std::string(HAF_GRASP_DEFAULT_MODEL_DIR) : dir;
+}
+
+DetectorParameters detectorParameters(const CalcGraspsGoal& goal, const ServerParameters& sp) {
+  const std::string profile = goal.profile.empty() ? sp.profile : goal.profile;
+  if (profile != "top" && profile != "full")
+    throw BadGoal("profile must be 'top' or 'full' (got '" + goal.profile + "')");
+  DetectorParameters p = profile == "full" ? DetectorParameters::full() : DetectorParameters::top();
+  if (!goal.rolls.empty()) p.rolls.assign(goal.rolls.begin(), goal.rolls.end());
+  if (!goal.tilts.empty()) p.tilts.assign(goal.tilts.begin(), goal.tilts.end());
+  if (!goal.width_fractions.empty())
+    p.width_fractions.assign(goal.width_fractions.begin(), goal.width_fractions.end());
+
+  const Eigen::Vector3d a(goal.approach_vector.x, goal.approach_vector.y, goal.approach_vector.z);
+  if (!a.allFinite()) throw BadGoal("approach_vector is not finite");
+  if (a.norm() > 1e-9) {
+    const Eigen::Vector3d u = a.normalized();
+    const double tilt = std::acos(std::max(-1.0, std::min(1.0, -u.z())));
+    if (tilt > 1e-6) {
+      // approach = Rz(roll) * Rx(tilt) * (0, 0, -1) = (-sin(tilt) sin(roll), sin(tilt) cos(roll), -cos(tilt))
+      if (tilt >= kPi / 2) throw BadGoal("approach_vector must point downwards (z < 0) in the grasp frame");
+      double roll = std::atan2(-u.x(), u.y());
+      if (roll < 0) roll += 2 * kPi;
+      p.rolls = {roll};
+      p.tilts = {tilt};
+    } else {
+      p.tilts = {0.0};
+    }
+  }
+  p.top_k = goal.max_grasps > 0 ? static_cast<int>(std::min<uint32_t>(goal.max_grasps, 10000)) : sp.max_grasps;
+  p.fit_table = goal.fit_table;
+  p.search_center_set = goal.use_search_center;
+  p.search_center = Vec3(goal.search_center.x, goal.search_center.y, goal.search_center.z);
+  if (!p.search_center.allFinite()) throw BadGoal("search_center is not finite");
+  if (!(goal.search_size_x >= 0.0f) || !(goal.search_size_y >= 0.0f))
+    throw BadGoal("search_size_x/y must be >= 0 m (0 = automatic)");
+  if (goal.search_size_x > 0.0f || goal.search_size_y > 0.0f) {
+    if (!(goal.search_size_x > 0.0f && goal.search_size_y > 0.0f))
+      throw BadGoal("give both search_size_x and search_size_y, or neither");
+    p.search_size = Eigen::Vector2d(goal.search_size_x, goal.search_size_y);
+  } else {
+    p.search_size = Eigen::Vector2d(sp.search_size_x, sp.search_size_y);
+  }
+  const double max_time = goal.max_time.toSec();
+  if (!(max_time > 0.0)) {
+    std::ostringstream s;
+    s << "max_time must be > 0 s (got " << max_time << " s)";
+    throw BadGoal(s.str());
+  }
+  p.max_time = max_time;
+  p.quality_threshold = goal.quality_threshold;
+  p.max_auto_search_size = sp.max_auto_search_size;
+  p.min_center_height = sp.min_center_height;
+  p.max_opening_width = sp.max_opening_width;
+  p.threads = sp.threads;
+  try {
+    p.validate();
+  } catch (const std::invalid_argument& e) {
+    throw BadGoal(e.what());
+  }
+  return p;
+}
+
+}  // namespace
+
+struct GraspServer::Outcome {
+  CalcGraspsResult result;
+  bool detected = false;         // detection ran (result.grasps valid, markers possible)
+  DetectionResult detection;
+  std::shared_ptr<const GraspDetector> detector;
+  pcl::PointCloud<pcl::PointXYZ> cloud;  // in result frame (the detector's input)
+  std_msgs::Header header;               // frame of the result
+};
+
+std::shared_ptr<const GraspServer::Model> GraspServer::loadModel(const std::string& dir) {
+  const ModelFiles files = ModelFiles::inFolder(modelDirOrDefault(dir));
+  auto m = std::make_shared<Model>();
+  m->dir = dir;
+  m->features = FeatureSet::load(files.features);
+  m->classifier = std::make_shared<SvmClassifier>(files.model, files.range, m->features.size());
+  return m;
+}
+
+GraspServer::GraspServer(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh), pnh_(pnh), params_(ServerParameters::read(pnh)), tf_listener_(tf_buffer_) {
+  model_ = loadModel(params_.model_dir);
+  ROS_INFO_STREAM("grasp_server: model " << modelDirOrDefault(params_.model_dir) << " ("
+                                         << model_->features.size() << " features), base_frame "
+                                         << params_.base_frame);
+  markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
+  best_pub_ = pnh_.advertise<GraspMsg>("best_grasp", 1, true);
+  result_pub_ = pnh_.advertise<CalcGraspsResult>("result", 1, true);
+  reload_srv_ = pnh_.advertiseService("reload_parameters", &GraspServer::reloadParameters, this);
+
+  topic_nh_ = nh_;
+  topic_nh_.setCallbackQueue(&topic_queue_);
+  topic_pnh_ = pnh_;
+  topic_pnh_.setCallbackQueue(&topic_queue_);
+  pcd_sub_ = topic_pnh_.subscribe("pcd_path", 1, &GraspServer::pcdCallback, this);
+  if (!params_.cloud_topic.empty()) {
+    cloud_sub_ = topic_nh_.subscribe(params_.cloud_topic, 1, &GraspServer::cloudCallback, this);
+    ROS_INFO_STREAM("grasp_server: detecting on clouds from " << cloud_sub_.getTopic());
+  }
+  topic_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &topic_queue_);
+  topic_spinner_->start();
+
+  server_ = std::make_unique<ActionServer>(nh_, "calc_grasps",
+                                           [this](const CalcGraspsGoalConstPtr& g) { execute(g); }, false);
+  server_->registerPreemptCallback([this] { preemptRequested(); });
+  server_->start();
+  ROS_INFO_STREAM("grasp_server: serving " << nh_.resolveName("calc_grasps"));
+}
+
+GraspServer::~GraspServer() {
+  cancel_ = true;
+  if (server_) server_->shutdown();
+  if (topic_spinner_) topic_spinner_->stop();
+}
+
+void GraspServer::preemptRequested() { cancel_ = true; }
+
+GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
+                                            const std::atomic<bool>* cancel) {
+  Outcome out;
+  ServerParameters sp;
+  std::shared_ptr<const Model> model;
+  {
+    std::lock_guard<std::mutex> lock(config_mutex_);
+    sp = params_;
+    model = model_;
+  }
+  CalcGraspsResult& r = out.result;
+  try {
+    const DetectorParameters dp = detectorParameters(goal, sp);
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    try {
+      cloud = ros_conversions::cloudFromMessage(goal.cloud);
+    } catch (const ros_conversions::CloudMessageError& e) {
+      throw Abort(CalcGraspsResult::BAD_INPUT, e.what());
+    }
+    if (cloud.empty()) throw Abort(CalcGraspsResult::BAD_INPUT, "the cloud is empty (no points)");
+    const std::string& cloud_frame = goal.cloud.header.frame_id;
+    out.header.stamp = goal.cloud.header.stamp;
+    out.header.frame_id = goal.fit_table ? cloud_frame
+                                         : (goal.grasp_frame.empty() ? sp.base_frame : goal.grasp_frame);
+    if (out.header.frame_id.empty())
+      throw Abort(CalcGraspsResult::BAD_INPUT, "the cloud has no header.frame_id");
+
+    auto toResultFrame = [&](pcl::PointCloud<pcl::PointXYZ>& c, const std_msgs::Header& h,
+                             const std::string& what) {
+      if (h.frame_id.empty()) throw Abort(CalcGraspsResult::BAD_INPUT, what + " has no header.frame_id");
+      if (h.frame_id == out.header.frame_id) return;
+      geometry_msgs::TransformStamped t;
+      try {
+        t = tf_buffer_.lookupTransform(out.header.frame_id, h.frame_id, h.stamp, ros::Duration(sp.tf_timeout));
+      } catch (const tf2::TransformException& e) {
+        std::ostringstream s;
+        s << "no transform from " << what << " frame '" << h.frame_id << "' to grasp frame '"
+          << out.header.frame_id << "' within " << sp.tf_timeout << " s: " << e.what();
+        throw Abort(CalcGraspsResult::TF_ERROR, s.str());
+      }
+      ros_conversions::transformCloud(c, tf2::transformToEigen(t));
+    };
+    toResultFrame(cloud, goal.cloud.header, "cloud");
+    if (!goal.object_model.data.empty() || goal.object_model.width * goal.object_model.height > 0) {
+      pcl::PointCloud<pcl::PointXYZ> object;
+      try {
+        object = ros_conversions::cloudFromMessage(goal.object_model);
+      } catch (const ros_conversions::CloudMessageError& e) {
+        throw Abort(CalcGraspsResult::BAD_INPUT, std::string("object_model: ") + e.what());
+      }
+      toResultFrame(object, goal.object_model.header, "object_model");
+      cloud += object;  // unorganised from here on
+    }
+
+    auto detector = std::make_shared<GraspDetector>(model->features, model->classifier, dp);
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      out.detection = detector->detect(cloud, cancel);
+    } catch (const DetectionError& e) {
+      throw Abort(e.code() == DetectionError::Code::kTableNotFound ? CalcGraspsResult::NO_TABLE
+                                                                   : CalcGraspsResult::BAD_INPUT,
+                  e.what());
+    }
+    r.detection_time = std::chrono::duration<float>(std::chrono::steady_clock::now() - start).count();
+    out.detected = true;
+    out.detector = detector;
+    out.cloud = std::move(cloud);
+    for (const Grasp& g : out.detection.grasps) r.grasps.push_back(ros_conversions::graspToMessage(g, out.header));
+    r.hypotheses_done = static_cast<uint32_t>(out.detection.hypotheses_done);
+    r.hypotheses_total = static_cast<uint32_t>(out.detection.hypotheses_total);
+    std::ostringstream s;
+    switch (out.detection.status) {
+      case DetectionStatus::kOk: r.status = CalcGraspsResult::OK; s << r.grasps.size() << " grasps"; break;
+      case DetectionStatus::kNoGrasp: r.status = CalcGraspsResult::NO_GRASP; s << "no graspable position found"; break;
+      case DetectionStatus::kThresholdReached:
+        r.status = CalcGraspsResult::THRESHOLD_REACHED;
+        s << "quality_threshold " << dp.quality_threshold << " reached, " << r.grasps.size() << " grasps";
+        break;
+      case DetectionStatus::kTimeout:
+        if (cancel && cancel->load()) {
+          r.status = CalcGraspsResult::PREEMPTED;
+          s << "preempted, best " << r.grasps.size() << " grasps so far";
+        } else {
+          r.status = CalcGraspsResult::TIMEOUT;
+          s << "max_time " << dp.max_time << " s reached, best " << r.grasps.size() << " grasps so far";
+        }
+        break;
+    }
+    s << " (" << r.hypotheses_done << "/" << r.hypotheses_total << " hypotheses, " << r.detection_time << " s, frame "
+      << out.header.frame_id << ")";
+    r.message = s.str();
+  } catch (const Abort& e) {
+    r.status = e.status;
+    r.message = e.what();
+  } catch (const BadGoal& e) {
+    r.status = CalcGraspsResult::BAD_INPUT;
+    r.message = e.what();
+  } catch (const std::exception& e) {
+    r.status = CalcGraspsResult::INTERNAL_ERROR;
+    r.message = std::string("internal error: ") + e.what();
+  }
+  if (!out.detected) r.grasps.clear();
+  return out;
+}
+
+void GraspServer::publish(const Outcome& o) {
+  result_pub_.publish(o.result);
+  if (!o.result.grasps.empty()) best_pub_.publish(o.result.grasps.front());
+  bool markers;
+  ros_markers::MarkerParameters mp;
+  {
+    std::lock_guard<std::mutex> lock(config_mutex_);
+    markers = params_.publish_markers;
+    mp = params_.markers;
+  }
+  if (!o.detected || !markers) return;
+  try {
+    std::unique_ptr<HypothesisGrids> best;
+    if (!o.detection.grasps.empty())
+      best = std::make_unique<HypothesisGrids>(o.detector->evaluate(o.cloud, o.detection.best_hypothesis));
+    markers_pub_.publish(ros_markers::detectionMarkers(o.detection, best.get(), o.header, mp));
+  } catch (const std::exception& e) {
+    ROS_WARN_STREAM("grasp_server: markers not published: " << e.what());
+  }
+}
+
+void GraspServer::execute(const CalcGraspsGoalConstPtr& goal) {
+  cancel_ = false;
+  if (server_->isPreemptRequested()) cancel_ = true;
+  CalcGraspsFeedback fb;
+  fb.progress = 0.0f;
+  fb.best_score = 0.0f;
+  server_->publishFeedback(fb);
+  Outcome o = calculate(*goal, &cancel_);
+  const CalcGraspsResult& r = o.result;
+  fb.progress = r.hypotheses_total > 0 ? static_cast<float>(r.hypotheses_done) / r.hypotheses_total : 1.0f;
+  fb.best_score = r.grasps.empty() ? 0.0f : r.grasps.front().score;
+  if (o.detected) server_->publishFeedback(fb);
+  publish(o);
+  switch (r.status) {
+    case CalcGraspsResult::OK:
+    case CalcGraspsResult::NO_GRASP:
+    case CalcGraspsResult::TIMEOUT:
+    case CalcGraspsResult::THRESHOLD_REACHED:
+      ROS_INFO_STREAM("grasp_server: goal succeeded: " << r.message);
+      server_->setSucceeded(r, r.message);
+      break;
+    case CalcGraspsResult::PREEMPTED:
+      ROS_INFO_STREAM("grasp_server: goal preempted: " << r.message);
+      server_->setPreempted(r, r.message);
+      break;
+    default:
+      ROS_WARN_STREAM("grasp_server: goal aborted: " << r.message);
+      server_->setAborted(r, r.message);
+  }
+}
+
+CalcGraspsGoal GraspServer::defaultGoal(const ServerParameters& p) const {
+  CalcGraspsGoal g;
+  g.grasp_frame = p.base_frame;
+  g.fit_table = p.cloud_fit_table;
+  g.profile = p.profile;
+  g.max_grasps = static_cast<uint32_t>(p.max_grasps);
+  g.max_time = ros::Duration(p.max_time);
+  g.quality_threshold = static_cast<float>(p.quality_threshold);
+  return g;
+}
+
+void GraspServer::cloudCallback(const sensor_msgs::PointCloud2ConstPtr& msg) {
+  ServerParameters p;
+  {
+    std::lock_guard<std::mutex> lock(config_mutex_);
+    p = params_;
+  }
+  CalcGraspsGoal goal = defaultGoal(p);
+  goal.cloud = *msg;
+  const Outcome o = calculate(goal, nullptr);
+  ROS_INFO_STREAM("grasp_server: cloud on " << cloud_sub_.getTopic() << ": " << o.result.message);
+  publish(o);
+}
+
+void GraspServer::pcdCallback(const std_msgs::StringConstPtr& msg) {
+  ServerParameters p;
+  {
+    std::lock_guard<std::mutex> lock(config_mutex_);
+    p = params_;
+  }
+  CalcGraspsGoal goal = defaultGoal(p);
+  Outcome o;
+  try {
+    std_msgs::Header h;
+    h.frame_id = p.pcd_frame;
+    goal.cloud = ros_conversions::cloudToMessage(loadCloud(msg->data), h);
+    o = calculate(goal, nullptr);
+  } catch (const CloudReadError& e) {
+    o.result.status = CalcGraspsResult::BAD_INPUT;
+    o.result.message = e.what();
+  }
+  ROS_INFO_STREAM("grasp_server: " << msg->data << ": " << o.result.message);
+  publish(o);
+}
+
+bool GraspServer::reloadParameters(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+  try {
+    ServerParameters p = ServerParameters::read(pnh_);
+    std::shared_ptr<const Model> model;
+    {
+      std::lock_guard<std::mutex> lock(config_mutex_);
+      model = model_;
+    }
+    if (p.model_dir != model->dir) model = loadModel(p.model_dir);
+    if (p.cloud_topic != params_.cloud_topic)
+      ROS_WARN("grasp_server: cloud_topic changes take effect after a restart");
+    p.cloud_topic = params_.cloud_topic;
+    std::lock_guard<std::mutex> lock(config_mutex_);
+    params_ = p;
+    model_ = model;
+    res.success = true;
+    res.message = "parameters reloaded";
+  } catch (const std::exception& e) {
+    res.success = false;
+    res.message = std::string("parameters not changed: ") + e.what();
+  }
+  ROS_INFO_STREAM("grasp_server: " << res.message);
+  return true;
+}
+
+}  // namespace haf_grasp
