@@ -13,6 +13,7 @@ import sys
 
 import actionlib
 import rospy
+from actionlib_msgs.msg import GoalStatus
 from sensor_msgs.msg import PointCloud2, PointField
 
 from haf_grasp.msg import CalcGraspsAction, CalcGraspsGoal, CalcGraspsResult
@@ -101,8 +102,9 @@ def main():
         client.cancel_goal()
         sys.exit('no result')
     result = client.get_result()
-    print('state %s, status %d: %s' % (client.get_goal_status_text() or client.get_state(),
-                                       result.status, result.message))
+    states = {v: k for k, v in vars(GoalStatus).items() if k.isupper() and isinstance(v, int)}
+    print('state %s, status %d: %s' % (states.get(client.get_state(), '?'), result.status,
+                                       result.message))
     for i, g in enumerate(result.grasps):
         c = g.center
         print('%d: score %.2f  center (%.3f, %.3f, %.3f) m in %s  roll %.1f deg  tilt %.1f deg  '

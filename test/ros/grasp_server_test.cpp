@@ -430,6 +430,58 @@ TEST(GraspServer, PcdPathTopicAndMarkers) {
     EXPECT_TRUE(ns.count(n)) << "no marker namespace " << n;
 }
 
+// ---- clients: grasp_client (C++ node/CLI) and scripts/grasp_client.py ----
+struct ShellRun {
+  int code = -1;
+  std::string out;
+};
+ShellRun shell(const std::string& cmd) {
+  ShellRun r;
+  FILE* p = popen((cmd + " 2>/dev/null </dev/null").c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+void expectClientJson(const ShellRun& r, const std::vector<haf_grasp::Grasp>& ref) {
+  ASSERT_EQ(0, r.code) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ("SUCCEEDED", j.at("state"));
+  ASSERT_EQ(ref.size(), j.at("grasps").size());
+  for (std::size_t i = 0; i < ref.size(); ++i) {
+    const haf_grasp::Grasp g = haf_grasp::graspFromJson(j.at("grasps")[i]);
+    EXPECT_NEAR(ref[i].score, g.score, 1e-4 * (1 + ref[i].score));
+    expectNear(ref[i].center, g.center, 1e-5, "center " + std::to_string(i));
+  }
+}
+
+TEST(GraspClient, PcdAndBagGiveTheCliGrasps) {
+  const auto ref = cliGrasps(kScene, "");
+  const std::string bin = GRASP_CLIENT_BIN;
+  expectClientJson(shell(bin + " __name:=client_pcd _pcd:=" + kScene), ref);
+  const std::string bag = tempDir() + "/client.bag";
+  {
+    rosbag::Bag b(bag, rosbag::bagmode::Write);
+    b.write("/points", ros::Time::now(), sceneMessage());
+  }
+  expectClientJson(shell(bin + " __name:=client_bag _bag:=" + bag), ref);
+  const ShellRun missing = shell(bin + " __name:=client_missing _pcd:=/nonexistent.pcd");
+  EXPECT_EQ(1, missing.code);
+}
+
+TEST(GraspClient, PythonExample) {
+  const ShellRun r = shell("/usr/bin/python3 " + std::string(HAF_SOURCE_DIR) + "/scripts/grasp_client.py --pcd " + kScene +
+                      " --frame " + kBaseFrame + " --max-grasps 3");
+  EXPECT_EQ(0, r.code) << r.out;
+  EXPECT_NE(std::string::npos, r.out.find("status 0")) << r.out;
+  EXPECT_NE(std::string::npos, r.out.find("2: score")) << r.out;
+  std::cout << r.out;
+}
+
 // ---- memory ----
 long rssKb(int pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/status");
