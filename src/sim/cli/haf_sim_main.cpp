@@ -26,7 +26,8 @@ const char* kUsage =
     "  haf_sim render --scene SCENE.json --out DIR [--seed S] [--views 1|2] [--no-noise]\n"
     "  haf_sim judge  --scene SCENE.json [--gripper YAML] (--grasp JSON | --grasps FILE [--camera POSE.json] [--index I])\n"
     "  haf_sim bench  --scene TYPE --objects DIR|procedural --objects-per-scene N --rounds R --seed S\n"
-    "                 --method haf|random|highest|cmd:\"COMMAND\" [--method ...] [--model DIR] [--gripper YAML]\n"
+    "                 --method haf|random|highest|cmd:\"COMMAND\" [--method ...] [--model DIR (default data/model)]\n"
+    "                 [--gripper YAML (default config/grippers/generic_8cm.yaml)]\n"
     "                 [--threads T] [--keep-views] --out DIR\n";
 
 struct UsageError : std::runtime_error {
@@ -186,9 +187,7 @@ int cmdBench(const Args& a) {
     } else if (m == "haf") {
 #ifdef HAF_SIM_WITH_DETECTOR
       try {
-        methods.push_back(std::make_shared<HafMethod>(a.get("model")));
-      } catch (const UsageError&) {
-        throw UsageError("--method haf needs --model DIR");
+        methods.push_back(std::make_shared<HafMethod>(a.get("model", std::string(HAF_SOURCE_DIR) + "/data/model")));
       } catch (const std::exception& e) {
         throw SimError(SimErrorCode::kDetector, std::string("cannot load the HAF model: ") + e.what());
       }
