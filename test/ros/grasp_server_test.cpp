@@ -178,9 +178,10 @@ TEST(GraspServer, SameGraspsAsCliOnBagsOfSharedRealClouds) {
 }
 
 // ---- tf ----
-TEST(GraspServer, RotatedCameraFrameGivesSameWorldGrasps) {
-  // A camera looking straight down, rotated about the vertical: 90-degree rotations keep every
-  // float coordinate exact, so the grasps must be identical, not merely close.
+// A camera frame "haf_test_camera" looking straight down, rotated about the vertical, published
+// on tf: 90-degree rotations keep every float coordinate exact, so grasps computed through it
+// must be identical, not merely close.
+Eigen::Isometry3d cameraFrame() {
   static tf2_ros::StaticTransformBroadcaster broadcaster;
   Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
   world_from_camera.linear() =
@@ -191,7 +192,19 @@ TEST(GraspServer, RotatedCameraFrameGivesSameWorldGrasps) {
   t.header.stamp = ros::Time::now();
   t.child_frame_id = "haf_test_camera";
   broadcaster.sendTransform(t);
+  return world_from_camera;
+}
 
+std::vector<haf_grasp::Grasp> worldSceneGrasps() {
+  const Outcome world = runGoal(goalFor(sceneMessage()));
+  EXPECT_EQ(State::SUCCEEDED, world.state.state_) << world.result.message;
+  std::vector<haf_grasp::Grasp> ref;
+  for (const auto& m : world.result.grasps) ref.push_back(conv::graspFromMessage(m));
+  return ref;
+}
+
+TEST(GraspServer, RotatedCameraFrameGivesSameWorldGrasps) {
+  const Eigen::Isometry3d world_from_camera = cameraFrame();
   auto cloud = haf_grasp::loadCloud(kScene);
   conv::transformCloud(cloud, world_from_camera.inverse());
   std_msgs::Header h;
@@ -200,13 +213,62 @@ TEST(GraspServer, RotatedCameraFrameGivesSameWorldGrasps) {
   g.grasp_frame = kBaseFrame;
   const Outcome cam = runGoal(g);
   ASSERT_EQ(State::SUCCEEDED, cam.state.state_) << cam.result.message;
-  const Outcome world = runGoal(goalFor(sceneMessage()));
-  ASSERT_EQ(State::SUCCEEDED, world.state.state_) << world.result.message;
-  std::vector<haf_grasp::Grasp> ref;
-  for (const auto& m : world.result.grasps) ref.push_back(conv::graspFromMessage(m));
+  const auto ref = worldSceneGrasps();
   ASSERT_FALSE(ref.empty());
   expectSameGrasps(ref, cam.result, 1e-5);
   EXPECT_EQ(kBaseFrame, cam.result.grasps.front().pose.header.frame_id);
+}
+
+TEST(GraspServer, ObjectModelIsMergedThroughTf) {
+  // Half of the scene as the cloud (base_link), the other half as object_model in the camera
+  // frame: the merged scene must give the full scene's grasps.
+  const Eigen::Isometry3d world_from_camera = cameraFrame();
+  const auto full = haf_grasp::loadCloud(kScene);
+  pcl::PointCloud<pcl::PointXYZ> a, b;
+  for (std::size_t i = 0; i < full.size(); ++i) (i % 2 ? b : a).push_back(full[i]);
+  conv::transformCloud(b, world_from_camera.inverse());
+  std_msgs::Header ha, hb;
+  ha.frame_id = kBaseFrame;
+  hb.frame_id = "haf_test_camera";
+  CalcGraspsGoal g = goalFor(conv::cloudToMessage(a, ha));
+  g.object_model = conv::cloudToMessage(b, hb);
+  const Outcome o = runGoal(g);
+  ASSERT_EQ(State::SUCCEEDED, o.state.state_) << o.result.message;
+  const auto ref = worldSceneGrasps();
+  ASSERT_FALSE(ref.empty());
+  expectSameGrasps(ref, o.result, 1e-5);
+}
+
+TEST(GraspServer, CloudTopicInput) {
+  // The .test file sets ~cloud_topic to /haf_test/points.
+  ros::NodeHandle nh;
+  CalcGraspsResultConstPtr got;
+  haf_grasp::GraspConstPtr best;
+  ros::Subscriber rs = nh.subscribe<CalcGraspsResult>(
+      "/grasp_server/result", 1, [&](const CalcGraspsResultConstPtr& r) { got = r; });
+  ros::Subscriber bs = nh.subscribe<haf_grasp::GraspMsg>(
+      "/grasp_server/best_grasp", 1, [&](const haf_grasp::GraspConstPtr& g) { best = g; });
+  ros::Publisher pub = nh.advertise<sensor_msgs::PointCloud2>("/haf_test/points", 1, true);
+  ros::WallDuration(0.5).sleep();  // latched results of earlier requests arrive first
+  got.reset();
+  best.reset();
+  sensor_msgs::PointCloud2 cloud;  // the scene in the camera frame: detected through tf
+  {
+    auto c = haf_grasp::loadCloud(kScene);
+    conv::transformCloud(c, cameraFrame().inverse());
+    std_msgs::Header h;
+    h.frame_id = "haf_test_camera";
+    cloud = conv::cloudToMessage(c, h);
+  }
+  pub.publish(cloud);
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(60.0);
+  while ((!got || !best) && ros::WallTime::now() < end) ros::WallDuration(0.01).sleep();
+  ASSERT_TRUE(got && best) << "no result for the cloud topic (hang guard)";
+  EXPECT_EQ(CalcGraspsResult::OK, got->status) << got->message;
+  const auto ref = worldSceneGrasps();
+  ASSERT_FALSE(ref.empty());
+  expectSameGrasps(ref, *got, 1e-5);
+  EXPECT_NEAR(ref.front().score, best->score, 1e-4 * (1 + ref.front().score));
 }
 
 // ---- bad input: aborted with a message, and the next good goal succeeds ----

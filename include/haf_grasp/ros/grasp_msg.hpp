@@ -1,7 +1,8 @@
 // The generated message haf_grasp/Grasp is `haf_grasp::Grasp` in C++, which collides with the
 // core's `haf_grasp::Grasp` struct (types.hpp). Include this header instead of
 // <haf_grasp/Grasp.h> (and before any action header): it renames the message's typedef to
-// haf_grasp::GraspMsg (the template haf_grasp::Grasp_<> and the wire format are unchanged).
+// haf_grasp::GraspMsg (the template haf_grasp::Grasp_<>, the pointer typedefs GraspPtr /
+// GraspConstPtr and the wire format are unchanged).
 #pragma once
 
 #ifdef HAF_GRASP_MESSAGE_GRASP_H
