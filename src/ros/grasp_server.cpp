@@ -250,6 +250,9 @@ GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
   } catch (const std::exception& e) {
     r.status = CalcGraspsResult::INTERNAL_ERROR;
     r.message = std::string("internal error: ") + e.what();
+  } catch (...) {
+    r.status = CalcGraspsResult::INTERNAL_ERROR;
+    r.message = "internal error: unknown exception";
   }
   if (!out.detected) r.grasps.clear();
   return out;
