@@ -178,9 +178,9 @@ GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
       throw Abort(CalcGraspsResult::BAD_INPUT, "the cloud has no header.frame_id");
 
     auto toResultFrame = [&](pcl::PointCloud<pcl::PointXYZ>& c, const std_msgs::Header& h,
-                             const std::string& what) {
+                             const std::string& what) -> Eigen::Isometry3d {
       if (h.frame_id.empty()) throw Abort(CalcGraspsResult::BAD_INPUT, what + " has no header.frame_id");
-      if (h.frame_id == out.header.frame_id) return;
+      if (h.frame_id == out.header.frame_id) return Eigen::Isometry3d::Identity();
       geometry_msgs::TransformStamped t;
       try {
         t = tf_buffer_.lookupTransform(out.header.frame_id, h.frame_id, h.stamp, ros::Duration(sp.tf_timeout));
@@ -190,9 +190,11 @@ GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
           << out.header.frame_id << "' within " << sp.tf_timeout << " s: " << e.what();
         throw Abort(CalcGraspsResult::TF_ERROR, s.str());
       }
-      ros_conversions::transformCloud(c, tf2::transformToEigen(t));
+      const Eigen::Isometry3d out_from_in = tf2::transformToEigen(t);
+      ros_conversions::transformCloud(c, out_from_in);
+      return out_from_in;
     };
-    toResultFrame(cloud, goal.cloud.header, "cloud");
+    const Eigen::Isometry3d out_from_cloud = toResultFrame(cloud, goal.cloud.header, "cloud");
     if (!goal.object_model.data.empty() || goal.object_model.width * goal.object_model.height > 0) {
       pcl::PointCloud<pcl::PointXYZ> object;
       try {
@@ -217,7 +219,13 @@ GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
     out.detected = true;
     out.detector = detector;
     out.cloud = std::move(cloud);
-    for (const Grasp& g : out.detection.grasps) r.grasps.push_back(ros_conversions::graspToMessage(g, out.header));
+    std_msgs::Header cloud_header = out.header;
+    cloud_header.frame_id = cloud_frame;
+    const Eigen::Isometry3d cloud_from_out = out_from_cloud.inverse();
+    for (const Grasp& g : out.detection.grasps) {
+      r.grasps.push_back(ros_conversions::graspToMessage(g, out.header));
+      r.cloud_frame_grasps.push_back(ros_conversions::graspToMessage(ros_conversions::transformGrasp(g, cloud_from_out), cloud_header));
+    }
     r.hypotheses_done = static_cast<uint32_t>(out.detection.hypotheses_done);
     r.hypotheses_total = static_cast<uint32_t>(out.detection.hypotheses_total);
     std::ostringstream s;
@@ -254,7 +262,10 @@ GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
     r.status = CalcGraspsResult::INTERNAL_ERROR;
     r.message = "internal error: unknown exception";
   }
-  if (!out.detected) r.grasps.clear();
+  if (!out.detected) {
+    r.grasps.clear();
+    r.cloud_frame_grasps.clear();
+  }
   return out;
 }
 

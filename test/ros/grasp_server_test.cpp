@@ -217,6 +217,13 @@ TEST(GraspServer, RotatedCameraFrameGivesSameWorldGrasps) {
   ASSERT_FALSE(ref.empty());
   expectSameGrasps(ref, cam.result, 1e-5);
   EXPECT_EQ(kBaseFrame, cam.result.grasps.front().pose.header.frame_id);
+  // ... and the same grasps in the camera frame.
+  std::vector<haf_grasp::Grasp> in_camera;
+  for (const auto& g : ref) in_camera.push_back(conv::transformGrasp(g, world_from_camera.inverse()));
+  CalcGraspsResult as_camera = cam.result;
+  as_camera.grasps = cam.result.cloud_frame_grasps;
+  expectSameGrasps(in_camera, as_camera, 1e-5);
+  EXPECT_EQ("haf_test_camera", cam.result.cloud_frame_grasps.front().pose.header.frame_id);
 }
 
 TEST(GraspServer, ObjectModelIsMergedThroughTf) {
