@@ -22,23 +22,19 @@ haf_add_ros_free_library(haf_grasp_sim
   src/sim/depth_sensor.cpp
   src/sim/gripper.cpp
   src/sim/grasp_judge.cpp
-  src/sim/png_image.cpp
   src/sim/baselines.cpp
   src/sim/benchmark.cpp
 )
 target_include_directories(haf_grasp_sim SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
 target_compile_definitions(haf_grasp_sim PUBLIC BT_USE_DOUBLE_PRECISION)
-target_link_libraries(haf_grasp_sim PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+target_link_libraries(haf_grasp_sim PUBLIC haf_grasp_core Eigen3::Eigen nlohmann_json::nlohmann_json
   ${HAF_BULLET_F64_LIBRARIES} ${YAML_CPP_LIBRARIES} PNG::PNG Threads::Threads)
 
 add_executable(haf_sim src/sim/cli/haf_sim_main.cpp)
 target_link_libraries(haf_sim PRIVATE haf_grasp_sim)
-# The in-process `haf` method needs the core detector; without it haf_sim offers cmd:"haf_detect ...".
-if(TARGET haf_grasp_core AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/include/haf_grasp/core/grasp_detector.hpp)
-  target_sources(haf_sim PRIVATE src/sim/haf_method.cpp)
-  target_link_libraries(haf_sim PRIVATE haf_grasp_core)
-  target_compile_definitions(haf_sim PRIVATE HAF_SIM_WITH_DETECTOR=1)
-endif()
+# The in-process `haf` benchmark method (the core detector).
+target_sources(haf_sim PRIVATE src/sim/haf_method.cpp)
+target_compile_definitions(haf_sim PRIVATE HAF_SIM_WITH_DETECTOR=1)
 target_compile_definitions(haf_sim PRIVATE HAF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 install(TARGETS haf_grasp_sim haf_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -3,7 +3,10 @@
 #include "haf_grasp/io/cloud_io.hpp"
 #include "haf_grasp/io/grasp_output.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -27,14 +30,42 @@ enum Exit {
   kBadModel = 7,
   kNoGrasp = 8,
   kNoTable = 9,
+  kBadPose = 10,
 };
+
+struct PoseError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Camera pose file as written by haf_sim render: {"world_T_camera": [16 numbers, row-major]},
+// the world being z-up with the table top at z = 0.
+Eigen::Isometry3d loadCameraPose(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw PoseError(path + ": cannot open camera pose file");
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    const auto& m = j.at("world_T_camera");
+    if (!m.is_array() || m.size() != 16) throw PoseError(path + ": world_T_camera needs 16 numbers");
+    Eigen::Matrix4d t;
+    for (int k = 0; k < 16; ++k) t(k / 4, k % 4) = m.at(k).get<double>();
+    Eigen::Isometry3d pose;
+    pose.matrix() = t;
+    const Eigen::Matrix3d r = pose.linear();
+    if (!t.allFinite() || !(r.transpose() * r).isApprox(Eigen::Matrix3d::Identity(), 1e-4) ||
+        r.determinant() < 0)
+      throw PoseError(path + ": world_T_camera is not a rigid transform");
+    return pose;
+  } catch (const nlohmann::json::exception& e) {
+    throw PoseError(path + ": not a camera pose file (" + std::string(e.what()) + ")");
+  }
+}
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
 const char* kUsageText =
-    "usage: haf_detect CLOUD.pcd [--top K] [--fit-table] [--search-center X Y Z]\n"
+    "usage: haf_detect CLOUD.pcd [CAMERA_POSE.json] [--top K] [--fit-table] [--search-center X Y Z]\n"
     "                  [--search-size SX SY] [--profile top|full] [--png FILE] [--model DIR]\n"
     "                  [--max-time S] [--threshold Q] [--threads N] [--min-height M]";
 
@@ -51,7 +82,7 @@ double number(const std::string& flag, const std::string& v) {
 }
 
 int run(const std::vector<std::string>& args) {
-  std::string cloud_path, png_path, model_dir = kDefaultModelDir, profile = "top";
+  std::string cloud_path, pose_path, png_path, model_dir = kDefaultModelDir, profile = "top";
   DetectorParameters p = DetectorParameters::top();
   bool fit_table = false, have_center = false;
   Vec3 center = Vec3::Zero();
@@ -101,11 +132,15 @@ int run(const std::vector<std::string>& args) {
       throw UsageError("unknown option '" + a + "'");
     } else if (cloud_path.empty()) {
       cloud_path = a;
+    } else if (pose_path.empty()) {
+      pose_path = a;
     } else {
-      throw UsageError("more than one cloud given ('" + a + "')");
+      throw UsageError("unexpected argument '" + a + "' (one cloud and one camera pose at most)");
     }
   }
   if (cloud_path.empty()) throw UsageError("no cloud given");
+  if (fit_table && !pose_path.empty())
+    throw UsageError("--fit-table and a camera pose file exclude each other");
 
   if (profile == "full") p = DetectorParameters::full();
   p.top_k = top_k;
@@ -117,6 +152,10 @@ int run(const std::vector<std::string>& args) {
   p.quality_threshold = threshold;
   p.threads = threads;
   p.min_center_height = min_height;
+  if (!pose_path.empty()) {
+    p.table_from_input_set = true;
+    p.table_from_input = loadCameraPose(pose_path);
+  }
 
   const pcl::PointCloud<pcl::PointXYZ> cloud = loadCloud(cloud_path);
   std::unique_ptr<GraspDetector> detector;
@@ -146,6 +185,9 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::cerr << "haf_detect: " << e.what() << "\n" << kUsageText << "\n";
     return kUsage;
+  } catch (const PoseError& e) {
+    std::cerr << "haf_detect: " << e.what() << "\n";
+    return kBadPose;
   } catch (const CloudReadError& e) {
     std::cerr << "haf_detect: " << e.what() << "\n";
     return e.code() == CloudReadError::Code::kCannotOpen ? kCannotOpen : kCorruptCloud;

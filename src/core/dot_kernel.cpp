@@ -131,6 +131,11 @@ __attribute__((target("avx2,fma"))) void avx2RbfSums(const float* dots, int n, i
 }
 
 
+// GCC 12's AVX-512 intrinsic headers pass _mm512_undefined_ps() as the masked-off operand,
+// which -Wmaybe-uninitialized reports as a false positive at every use.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
 // AVX-512F: 4 vectors x 32 support vectors per step, 8 accumulators.
 __attribute__((target("avx512f"))) void avx512Kernel(const float* x, int n, int d,
                                                        const float* st, int mp, float* out) {
@@ -231,6 +236,8 @@ __attribute__((target("avx512f"))) void avx512RbfSums(const float* dots, int n, 
     out[i] = sum;
   }
 }
+
+#pragma GCC diagnostic pop
 
 bool cpuHasAvx512() {
   static const bool has = __builtin_cpu_supports("avx512f");

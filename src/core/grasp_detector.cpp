@@ -66,6 +66,12 @@ void DetectorParameters::validate() const {
   if (!std::isfinite(min_center_height)) bad("min_center_height must be finite");
   if (!(max_opening_width > 0.0)) bad("max_opening_width must be > 0 m");
   if (threads < 0) bad("threads must be >= 0");
+  if (table_from_input_set) {
+    const Eigen::Matrix3d r = table_from_input.linear();
+    if (!table_from_input.matrix().allFinite() ||
+        !(r.transpose() * r).isApprox(Eigen::Matrix3d::Identity(), 1e-4) || r.determinant() < 0)
+      bad("table_from_input must be a finite rigid transform");
+  }
 }
 
 struct GraspDetector::Prepared {
@@ -124,6 +130,8 @@ GraspDetector::Prepared GraspDetector::prepare(const pcl::PointCloud<pcl::PointX
     if (!fit.found)
       throw DetectionError(Code::kTableNotFound, "no supporting plane found (fit_table)");
     prep.table_from_input = fit.table_from_input;
+  } else if (params_.table_from_input_set) {
+    prep.table_from_input = params_.table_from_input;
   }
   const Eigen::Isometry3f t = prep.table_from_input.cast<float>();
   for (auto& p : finite) p = t * p;

@@ -1,7 +1,7 @@
 #include "haf_grasp/sim/benchmark.hpp"
 
 #include "haf_grasp/sim/error.hpp"
-#include "haf_grasp/sim/png_image.hpp"
+#include "haf_grasp/io/rgb_image.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -19,6 +19,16 @@ namespace haf_grasp {
 namespace sim {
 
 namespace {
+
+// Report pictures: I/O failures become SimError(kIo) like every other output of the harness.
+void writePngOrThrow(const RgbImage& img, const std::string& path) {
+  try {
+    img.writePng(path);
+  } catch (const std::runtime_error& e) {
+    throw SimError(SimErrorCode::kIo, e.what());
+  }
+}
+
 
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -295,7 +305,7 @@ void drawScene(const RoundRecord& rec, const DepthSensor& sensor, const std::str
     out.line(u1, v1, ub1, vb1, colour, 3);
     out.disc(uc, vc, 4, {255, 255, 255});
   }
-  out.writePng(path);
+  writePngOrThrow(out, path);
 }
 
 void drawBars(const std::vector<MethodSummary>& summaries, const std::string& path) {
@@ -314,7 +324,7 @@ void drawBars(const std::vector<MethodSummary>& summaries, const std::string& pa
     img.fillRect(x, top + height - static_cast<int>(std::lround(summaries[m].gsr * height)), x + bar - 1, top + height - 1, gsr);
     img.fillRect(x + bar, top + height - static_cast<int>(std::lround(summaries[m].dr * height)), x + 2 * bar - 1, top + height - 1, dr);
   }
-  img.writePng(path);
+  writePngOrThrow(img, path);
 }
 
 std::string pct(double x) {

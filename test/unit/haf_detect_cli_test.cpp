@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <array>
 #include <cmath>
@@ -88,6 +90,40 @@ TEST(HafDetectCli, PrintsJsonGraspsForAGoodCloud) {
   EXPECT_NEAR(g["approach"][2].template get<double>(), -1.0, 1e-9);
   EXPECT_TRUE(j["timing_ms"].contains("total"));
   EXPECT_GT(std::filesystem::file_size(dir() + "/out.png"), 1000u);
+}
+
+// The simulator's protocol: camera-frame cloud plus its camera pose file; grasps come back in
+// the camera frame and map to the box in the world.
+TEST(HafDetectCli, CameraPoseFileGivesTheTableFrame) {
+  const Eigen::Vector3d x(1, 0, 0), z = Eigen::Vector3d(0, 0.7071067811865476, -0.7071067811865476);
+  const Eigen::Vector3d y = z.cross(x);
+  Eigen::Matrix3d r;
+  r << x, y, z;
+  const Eigen::Vector3d t(0.02, -0.5, 0.55);
+  std::vector<std::array<float, 3>> pts;
+  for (float px = -0.15f; px <= 0.15f; px += 0.005f)
+    for (float py = -0.15f; py <= 0.15f; py += 0.005f) {
+      const bool on_box = std::abs(px) <= 0.02f && std::abs(py) <= 0.06f;
+      const Eigen::Vector3d c = r.transpose() * (Eigen::Vector3d(px, py, on_box ? 0.06 : 0.0) - t);
+      pts.push_back({static_cast<float>(c.x()), static_cast<float>(c.y()), static_cast<float>(c.z())});
+    }
+  nlohmann::json pose;
+  pose["world_T_camera"] = {r(0, 0), r(0, 1), r(0, 2), t.x(), r(1, 0), r(1, 1), r(1, 2), t.y(),
+                            r(2, 0), r(2, 1), r(2, 2), t.z(), 0, 0, 0, 1};
+  const std::string cloud = write("camera.pcd", pcd(pts));
+  const CliRun r1 = run(cloud + " " + write("pose.json", pose.dump()));
+  ASSERT_EQ(r1.code, 0) << r1.err;
+  const auto g = nlohmann::json::parse(r1.out)["grasps"][0];
+  const Eigen::Vector3d c(g["center"][0].get<double>(), g["center"][1].get<double>(), g["center"][2].get<double>());
+  const Eigen::Vector3d a(g["approach"][0].get<double>(), g["approach"][1].get<double>(), g["approach"][2].get<double>());
+  const Eigen::Vector3d w = r * c + t;
+  EXPECT_NEAR(w.z(), 0.06, 0.01);
+  EXPECT_LE(std::abs(w.x()), 0.025);
+  EXPECT_LE(std::abs(w.y()), 0.065);
+  EXPECT_NEAR((r * a).z(), -1.0, 1e-6);
+  EXPECT_EQ(run(cloud + " " + write("bad_pose.json", "{\"world_T_camera\": [1, 2, 3]}")).code, 10);
+  EXPECT_EQ(run(cloud + " " + dir() + "/no_pose.json").code, 10);
+  EXPECT_EQ(run(cloud + " " + write("p2.json", pose.dump()) + " --fit-table").code, 2);
 }
 
 TEST(HafDetectCli, BadInputGivesOneLineAndDistinctExitCode) {

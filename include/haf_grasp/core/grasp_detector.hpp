@@ -53,6 +53,10 @@ struct DetectorParameters {
   double min_center_height = 0.02;   ///< [m] windows whose centre is lower are not classified
   double max_opening_width = 0.10;   ///< [m] fully open gripper the model was trained for
   bool fit_table = false;            ///< estimate the table plane (input is a camera frame)
+  /// A known input -> table transform (e.g. tf, or a camera pose in a z-up world with the table
+  /// at z = 0); used when table_from_input_set and not fit_table.
+  bool table_from_input_set = false;
+  Eigen::Isometry3d table_from_input = Eigen::Isometry3d::Identity();
   TableFitParameters table_fit;
   WeightingKernel::Parameters weighting;
   int threads = 0;                   ///< worker threads; 0 = hardware concurrency
