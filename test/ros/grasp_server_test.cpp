@@ -28,6 +28,7 @@
 #include <fstream>
 #include <set>
 #include <sys/wait.h>
+#include <thread>
 
 namespace {
 
@@ -580,19 +581,27 @@ TEST(GraspServerMemory, TwoHundredGoalsWithoutGrowth) {
   const int pid = nodePid("/grasp_server");
   ASSERT_GT(pid, 0) << "cannot find the grasp_server's pid";
   const CalcGraspsGoal g = goalFor(sceneMessage());
-  // Warm-up to the steady state: actionlib keeps every finished goal (with its ~360 kB cloud)
-  // for status_list_timeout = 5 s, so RSS legitimately rises during the first 5 s of goals.
+  // actionlib keeps every finished goal (with its ~360 kB cloud) for status_list_timeout (1 s
+  // in grasp_server_memory.test), so RSS depends on the goal rate: goals are paced at 10 Hz, and
+  // the warm-up (4 s) reaches that steady state before the first measurement.
+  const auto period = std::chrono::milliseconds(100);
+  auto paced = [&]() {
+    const auto t0 = Clock::now();
+    const bool ok = runGoal(g).state == State::SUCCEEDED;
+    std::this_thread::sleep_until(t0 + period);
+    return ok;
+  };
   const auto warm = Clock::now();
   int warm_goals = 0;
-  while (warm_goals < 20 || std::chrono::duration<double>(Clock::now() - warm).count() < 7.0) {
-    ASSERT_EQ(State::SUCCEEDED, runGoal(g).state.state_);
+  while (warm_goals < 20 || std::chrono::duration<double>(Clock::now() - warm).count() < 4.0) {
+    ASSERT_TRUE(paced());
     ++warm_goals;
   }
   const long before = rssKb(pid);
   std::cout << "[ measured ] RSS after " << warm_goals << " warm-up goals: " << before << " kB\n";
   int succeeded = 0;
   for (int i = 0; i < 200; ++i) {
-    succeeded += runGoal(g).state == State::SUCCEEDED;
+    succeeded += paced();
     if (i % 50 == 49) std::cout << "[ measured ] RSS after " << i + 1 << " goals: " << rssKb(pid) << " kB\n";
   }
   const long after = rssKb(pid);
