@@ -45,6 +45,7 @@ endfunction()
 # Self-check of the guard: Debian puts ROS headers in /usr/include, so the guard (not the
 # include path) is what keeps ROS out of the core. Make sure it really rejects them.
 if(EXISTS /usr/include/ros/ros.h AND NOT HAF_GUARD_CHECKED)
+  set(CMAKE_TRY_COMPILE_TARGET_TYPE STATIC_LIBRARY)  # compile only: no ROS libraries to link
   try_compile(HAF_GUARD_LEAKS ${CMAKE_BINARY_DIR}/ros_guard_probe
     SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cmake/ros_include_probe.cpp
     COMPILE_DEFINITIONS -include ${CMAKE_CURRENT_SOURCE_DIR}/cmake/ros_free_guard.hpp
@@ -57,6 +58,7 @@ if(EXISTS /usr/include/ros/ros.h AND NOT HAF_GUARD_CHECKED)
     message(WARNING "<ros/ros.h> does not compile even without the guard: guard not verified")
   endif()
   set(HAF_GUARD_CHECKED ON CACHE INTERNAL "ROS guard verified")
+  unset(CMAKE_TRY_COMPILE_TARGET_TYPE)
 endif()
 
 include(cmake/haf_core.cmake)

@@ -10,7 +10,7 @@ packages=(
   libsensor-msgs-dev libgeometry-msgs-dev libvisualization-msgs-dev libstd-srvs-dev
   libtf2-ros-dev libtf2-eigen-dev librosbag-dev librostest-dev python3-rostest python3-roslaunch
   python3-rosbag python3-actionlib python3-actionlib-msgs python3-sensor-msgs
-  python3-geometry-msgs python3-std-srvs rviz xvfb xauth
+  python3-geometry-msgs python3-std-srvs
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -12,6 +12,15 @@ DISPLAY_NUM="${DISPLAY_NUM:-97}"
 PORT="${ROS_PORT:-11397}"
 WAIT="${WAIT:-15}"  # [s] rviz start-up and rendering under software GL
 export PATH=/usr/bin:/bin:$PATH
+# The viewer packages are not needed to build or test, so they are installed only here.
+viewer_packages=(rviz xvfb xauth x11-apps imagemagick)
+missing=()
+for p in "${viewer_packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ] && [ "$(id -u)" -eq 0 ]; then
+  apt-get update -q && apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
 for tool in Xvfb xwd /usr/bin/convert rviz roslaunch; do
   command -v "$tool" > /dev/null || { echo "rviz_screenshot: $tool not found" >&2; exit 1; }
 done
