@@ -292,7 +292,8 @@ HypothesisGrids GraspDetector::evaluate(const pcl::PointCloud<pcl::PointXYZ>& cl
 }
 
 DetectionResult GraspDetector::detect(const pcl::PointCloud<pcl::PointXYZ>& cloud,
-                                      const std::atomic<bool>* cancel) const {
+                                      const std::atomic<bool>* cancel,
+                                      const ProgressCallback& progress) const {
   const auto start = Clock::now();
   DetectionResult result;
   const Prepared prep = prepare(cloud);
@@ -308,7 +309,9 @@ DetectionResult GraspDetector::detect(const pcl::PointCloud<pcl::PointXYZ>& clou
   std::vector<unsigned char> done(hyps.size(), 0);
   std::atomic<std::size_t> next{0};
   std::atomic<bool> timed_out{false}, threshold_hit{false};
-  std::mutex timing_mutex;
+  std::mutex timing_mutex, progress_mutex;
+  int finished = 0;
+  double best_score = 0.0;
   std::map<std::string, double> cpu;
   const bool use_threshold = params_.quality_threshold > 0.0;
   const auto deadline_s = params_.max_time;
@@ -331,6 +334,12 @@ DetectionResult GraspDetector::detect(const pcl::PointCloud<pcl::PointXYZ>& clou
       if (use_threshold)
         for (const Grasp& gr : picks[i])
           if (gr.score >= params_.quality_threshold) threshold_hit = true;
+      if (progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        ++finished;
+        for (const Grasp& gr : picks[i]) best_score = std::max(best_score, gr.score);
+        progress(finished, static_cast<int>(hyps.size()), best_score);
+      }
     }
     std::lock_guard<std::mutex> lock(timing_mutex);
     for (const auto& kv : local) cpu[kv.first] += kv.second;

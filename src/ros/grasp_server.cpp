@@ -151,7 +151,8 @@ GraspServer::~GraspServer() {
 void GraspServer::preemptRequested() { cancel_ = true; }
 
 GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
-                                            const std::atomic<bool>* cancel) {
+                                            const std::atomic<bool>* cancel,
+                                            const ProgressCallback& progress) {
   Outcome out;
   ServerParameters sp;
   std::shared_ptr<const Model> model;
@@ -209,7 +210,7 @@ GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
     auto detector = std::make_shared<GraspDetector>(model->features, model->classifier, dp);
     const auto start = std::chrono::steady_clock::now();
     try {
-      out.detection = detector->detect(cloud, cancel);
+      out.detection = detector->detect(cloud, cancel, progress);
     } catch (const DetectionError& e) {
       throw Abort(e.code() == DetectionError::Code::kTableNotFound ? CalcGraspsResult::NO_TABLE
                                                                    : CalcGraspsResult::BAD_INPUT,
@@ -297,7 +298,18 @@ void GraspServer::execute(const CalcGraspsGoalConstPtr& goal) {
   fb.progress = 0.0f;
   fb.best_score = 0.0f;
   server_->publishFeedback(fb);
-  Outcome o = calculate(*goal, &cancel_);
+  // Feedback while the search runs: at every further tenth of the hypotheses.
+  int last_tenth = 0;
+  const ProgressCallback progress = [&](int done, int total, double best) {
+    const int tenth = total > 0 ? 10 * done / total : 10;
+    if (tenth <= last_tenth || done == total) return;  // the final one is sent below
+    last_tenth = tenth;
+    CalcGraspsFeedback f;
+    f.progress = static_cast<float>(done) / static_cast<float>(total);
+    f.best_score = static_cast<float>(best);
+    server_->publishFeedback(f);
+  };
+  Outcome o = calculate(*goal, &cancel_, progress);
   const CalcGraspsResult& r = o.result;
   fb.progress = r.hypotheses_total > 0 ? static_cast<float>(r.hypotheses_done) / r.hypotheses_total : 1.0f;
   fb.best_score = r.grasps.empty() ? 0.0f : r.grasps.front().score;

@@ -424,6 +424,25 @@ TEST(GraspServerTime, SecondGoalPreemptsTheFirst) {
   EXPECT_EQ(CalcGraspsResult::OK, o.result.status) << o.result.message;
 }
 
+TEST(GraspServer, FeedbackDuringTheSearch) {
+  std::vector<float> progress;
+  CalcGraspsGoal g = goalFor(sceneMessage());
+  g.profile = "full";  // 180 hypotheses: feedback at every tenth
+  client().sendGoal(g, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
+                    [&](const haf_grasp::CalcGraspsFeedbackConstPtr& f) { progress.push_back(f->progress); });
+  ASSERT_TRUE(client().waitForResult(ros::Duration(60.0)));
+  ASSERT_EQ(State::SUCCEEDED, client().getState().state_) << client().getResult()->message;
+  ros::WallDuration(0.2).sleep();
+  int intermediate = 0;
+  for (std::size_t i = 0; i < progress.size(); ++i) {
+    intermediate += progress[i] > 0.0f && progress[i] < 1.0f;
+    if (i > 0) EXPECT_GE(progress[i], progress[i - 1]);
+  }
+  EXPECT_GE(intermediate, 5) << progress.size() << " feedback messages";
+  ASSERT_FALSE(progress.empty());
+  EXPECT_FLOAT_EQ(1.0f, progress.back());
+}
+
 TEST(GraspServer, FeedbackAndApproachVector) {
   int feedbacks = 0;
   float last_progress = -1;
@@ -503,22 +522,25 @@ TEST(GraspServer, PcdPathTopicAndMarkers) {
 // ---- clients: grasp_client (C++ node/CLI) and scripts/grasp_client.py ----
 struct ShellRun {
   int code = -1;
-  std::string out;
+  std::string out, err;
 };
 ShellRun shell(const std::string& cmd) {
   ShellRun r;
-  FILE* p = popen((cmd + " 2>/dev/null </dev/null").c_str(), "r");
+  const std::string err_file = "/tmp/haf_grasp_server_test_stderr_" + std::to_string(::getpid());
+  FILE* p = popen((cmd + " 2>" + err_file + " </dev/null").c_str(), "r");
   if (!p) return r;
   std::array<char, 4096> buf;
   std::size_t n;
   while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
   const int st = pclose(p);
   r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream err(err_file);
+  std::getline(err, r.err, '\0');
   return r;
 }
 
 void expectClientJson(const ShellRun& r, const std::vector<haf_grasp::Grasp>& ref) {
-  ASSERT_EQ(0, r.code) << r.out;
+  ASSERT_EQ(0, r.code) << r.out << "\nstderr:\n" << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ("SUCCEEDED", j.at("state"));
   ASSERT_EQ(ref.size(), j.at("grasps").size());
@@ -546,7 +568,7 @@ TEST(GraspClient, PcdAndBagGiveTheCliGrasps) {
 TEST(GraspClient, PythonExample) {
   const ShellRun r = shell("/usr/bin/python3 " + std::string(HAF_SOURCE_DIR) + "/scripts/grasp_client.py --pcd " + kScene +
                       " --frame " + kBaseFrame + " --max-grasps 3");
-  EXPECT_EQ(0, r.code) << r.out;
+  EXPECT_EQ(0, r.code) << r.out << "\nstderr:\n" << r.err;
   EXPECT_NE(std::string::npos, r.out.find("status 0")) << r.out;
   EXPECT_NE(std::string::npos, r.out.find("2: score")) << r.out;
   std::cout << r.out;

@@ -178,6 +178,24 @@ TEST(GraspDetector, BadInputIsAnErrorNotAnEmptyResult) {
   EXPECT_THROW(detector(p), std::invalid_argument);
 }
 
+TEST(GraspDetector, ProgressReportsEveryHypothesisOnce) {
+  DetectorParameters p = DetectorParameters::top();
+  p.threads = 2;
+  std::vector<int> done;
+  double last_best = 0.0;
+  const DetectionResult r = detector(p).detect(
+      boxScene(0.025, 0.075, 0.06, 0.0), nullptr, [&](int d, int total, double best) {
+        EXPECT_EQ(total, 12);
+        EXPECT_GE(best, last_best);
+        last_best = best;
+        done.push_back(d);
+      });
+  ASSERT_EQ(done.size(), 12u);
+  for (int i = 0; i < 12; ++i) EXPECT_EQ(done[static_cast<std::size_t>(i)], i + 1);
+  ASSERT_FALSE(r.grasps.empty());
+  EXPECT_DOUBLE_EQ(last_best, r.grasps.front().score);
+}
+
 TEST(GraspDetector, QualityThresholdStopsEarly) {
   DetectorParameters p = DetectorParameters::full();
   p.quality_threshold = 1.0;  // any grasp is good enough

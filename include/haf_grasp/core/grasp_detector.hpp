@@ -16,6 +16,7 @@
 #include <pcl/point_types.h>
 
 #include <atomic>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
@@ -98,6 +99,10 @@ struct DetectionResult {
   Hypothesis best_hypothesis;
 };
 
+/// Called after each finished hypothesis with (done, total, best score so far). Calls come
+/// from the search threads but never overlap; keep them cheap.
+using ProgressCallback = std::function<void(int done, int total, double best_score)>;
+
 /// The HAF/SHAF grasp detector. Immutable after construction; detect() may be called from
 /// several threads.
 class GraspDetector {
@@ -116,7 +121,8 @@ class GraspDetector {
   /// @param cancel optional flag polled between hypotheses; when it becomes true the search
   ///        stops and returns the best so far with status kTimeout.
   DetectionResult detect(const pcl::PointCloud<pcl::PointXYZ>& cloud,
-                         const std::atomic<bool>* cancel = nullptr) const;
+                         const std::atomic<bool>* cancel = nullptr,
+                         const ProgressCallback& progress = {}) const;
 
   /// Recomputes the grids of one hypothesis on `cloud` (for pictures); same input rules.
   HypothesisGrids evaluate(const pcl::PointCloud<pcl::PointXYZ>& cloud,

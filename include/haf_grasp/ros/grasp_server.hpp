@@ -57,7 +57,8 @@ class GraspServer {
   struct Outcome;
 
   static std::shared_ptr<const Model> loadModel(const std::string& dir);
-  Outcome calculate(const CalcGraspsGoal& goal, const std::atomic<bool>* cancel);
+  Outcome calculate(const CalcGraspsGoal& goal, const std::atomic<bool>* cancel,
+                    const ProgressCallback& progress = {});
   CalcGraspsGoal defaultGoal(const ServerParameters& p) const;
   void execute(const CalcGraspsGoalConstPtr& goal);
   void preemptRequested();
