@@ -42,6 +42,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(grasp_server_rostest test/ros/grasp_server.test test/ros/grasp_server_test.cpp)
   target_link_libraries(grasp_server_rostest haf_grasp_ros gtest)
   target_compile_definitions(grasp_server_rostest PRIVATE HAF_SHARED_DIR="${HAF_SHARED_DIR}"
+    HAF_DEVEL_PYTHON_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_PYTHON_DESTINATION}"
     HAF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" HAF_DETECT_BIN="$<TARGET_FILE:haf_detect>" GRASP_CLIENT_BIN="$<TARGET_FILE:grasp_client>")
   add_dependencies(grasp_server_rostest haf_detect grasp_server grasp_client)
   add_rostest(test/ros/grasp_server_memory.test DEPENDENCIES grasp_server_rostest)

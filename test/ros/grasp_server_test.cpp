@@ -566,7 +566,9 @@ TEST(GraspClient, PcdAndBagGiveTheCliGrasps) {
 }
 
 TEST(GraspClient, PythonExample) {
-  const ShellRun r = shell("/usr/bin/python3 " + std::string(HAF_SOURCE_DIR) + "/scripts/grasp_client.py --pcd " + kScene +
+  // rostest does not put the devel space's Python packages (haf_grasp.msg) on the path.
+  const ShellRun r = shell("PYTHONPATH=" + std::string(HAF_DEVEL_PYTHON_DIR) + ":$PYTHONPATH /usr/bin/python3 " +
+                           std::string(HAF_SOURCE_DIR) + "/scripts/grasp_client.py --pcd " + kScene +
                       " --frame " + kBaseFrame + " --max-grasps 3");
   EXPECT_EQ(0, r.code) << r.out << "\nstderr:\n" << r.err;
   EXPECT_NE(std::string::npos, r.out.find("status 0")) << r.out;
