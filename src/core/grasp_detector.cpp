@@ -370,11 +370,7 @@ DetectionResult GraspDetector::detect(const pcl::PointCloud<pcl::PointXYZ>& clou
   });
   const Eigen::Isometry3d input_from_table = prep.table_from_input.inverse();
   for (std::size_t k = 0; k < all.size() && k < static_cast<std::size_t>(params_.top_k); ++k) {
-    Grasp g = *all[k].g;
-    g.center = input_from_table * g.center;
-    for (auto& f : g.finger_points) f = input_from_table * f;
-    g.approach = input_from_table.linear() * g.approach;
-    g.closing = input_from_table.linear() * g.closing;
+    const Grasp g = transformed(*all[k].g, input_from_table);
     if (k == 0) result.best_hypothesis = hyps[all[k].hyp];
     result.grasps.push_back(g);
   }

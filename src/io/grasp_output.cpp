@@ -61,15 +61,6 @@ struct Panel {
   }
 };
 
-Grasp toTable(const Grasp& g, const Eigen::Isometry3d& table_from_input) {
-  Grasp t = g;
-  t.center = table_from_input * g.center;
-  for (auto& f : t.finger_points) f = table_from_input * f;
-  t.approach = table_from_input.linear() * g.approach;
-  t.closing = table_from_input.linear() * g.closing;
-  return t;
-}
-
 }  // namespace
 
 nlohmann::json toJson(const Grasp& g) {
@@ -125,7 +116,7 @@ void writeGraspPicture(const std::string& path, const GraspDetector& detector,
   const Panel p1{top.grid, 0}, p2{best.grid, w1 + gap}, p3{best.grid, w1 + 2 * gap + w2};
   p1.drawHeights(img, zmax, 1.0);
   for (std::size_t k = result.grasps.size(); k-- > 0;)
-    p1.drawGrasp(img, toTable(result.grasps[k], result.table_from_input),
+    p1.drawGrasp(img, transformed(result.grasps[k], result.table_from_input),
                  k == 0 ? Rgb{230, 30, 30} : Rgb{255, 150, 0});
 
   p2.drawHeights(img, zmax, 0.5);
@@ -134,7 +125,7 @@ void writeGraspPicture(const std::string& path, const GraspDetector& detector,
   const double vmax = std::max(1.0f, best.evaluation.maxCoeff());
   p3.drawCorners(img, best.evaluation, vmax, false);
   if (!result.grasps.empty()) {
-    const Grasp g = toTable(result.grasps[0], result.table_from_input);
+    const Grasp g = transformed(result.grasps[0], result.table_from_input);
     p2.drawGrasp(img, g, {230, 30, 30});
     p3.drawGrasp(img, g, {230, 30, 30});
   }

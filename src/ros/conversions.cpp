@@ -130,15 +130,6 @@ void transformCloud(pcl::PointCloud<pcl::PointXYZ>& cloud, const Eigen::Isometry
   }
 }
 
-Grasp transformGrasp(const Grasp& grasp, const Eigen::Isometry3d& t) {
-  Grasp g = grasp;
-  g.center = t * grasp.center;
-  for (auto& f : g.finger_points) f = t * f;
-  g.approach = t.linear() * grasp.approach;
-  g.closing = t.linear() * grasp.closing;
-  return g;
-}
-
 Eigen::Quaterniond graspOrientation(const Grasp& grasp) {
   Eigen::Matrix3d m;
   const Eigen::Vector3d x = grasp.closing.normalized();

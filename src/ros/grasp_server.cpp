@@ -225,7 +225,7 @@ GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
     const Eigen::Isometry3d cloud_from_out = out_from_cloud.inverse();
     for (const Grasp& g : out.detection.grasps) {
       r.grasps.push_back(ros_conversions::graspToMessage(g, out.header));
-      r.cloud_frame_grasps.push_back(ros_conversions::graspToMessage(ros_conversions::transformGrasp(g, cloud_from_out), cloud_header));
+      r.cloud_frame_grasps.push_back(ros_conversions::graspToMessage(haf_grasp::transformed(g, cloud_from_out), cloud_header));
     }
     r.hypotheses_done = static_cast<uint32_t>(out.detection.hypotheses_done);
     r.hypotheses_total = static_cast<uint32_t>(out.detection.hypotheses_total);

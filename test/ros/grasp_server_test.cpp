@@ -7,6 +7,7 @@
 #include "haf_grasp/io/grasp_output.hpp"
 #include "haf_grasp/ros/conversions.hpp"
 #include "haf_grasp/ros/grasp_client.hpp"
+#include "../unit/test_util.hpp"
 
 #include <actionlib/client/simple_action_client.h>
 #include <gtest/gtest.h>
@@ -171,8 +172,9 @@ TEST(GraspServer, SameGraspsAsCliOnBagsOfSharedRealClouds) {
     ASSERT_EQ(State::SUCCEEDED, o.state.state_) << name << ": " << o.result.message;
     SCOPED_TRACE(name);
     expectSameGrasps(ref, o.result, 1e-5);
-    if (!o.result.grasps.empty())
+    if (!o.result.grasps.empty()) {
       EXPECT_EQ("kinect_rgb_optical_frame", o.result.grasps.front().pose.header.frame_id);
+    }
     ++compared;
   }
   if (compared == 0) GTEST_SKIP() << "shared real clouds not found in " << dir;
@@ -220,7 +222,7 @@ TEST(GraspServer, RotatedCameraFrameGivesSameWorldGrasps) {
   EXPECT_EQ(kBaseFrame, cam.result.grasps.front().pose.header.frame_id);
   // ... and the same grasps in the camera frame.
   std::vector<haf_grasp::Grasp> in_camera;
-  for (const auto& g : ref) in_camera.push_back(conv::transformGrasp(g, world_from_camera.inverse()));
+  for (const auto& g : ref) in_camera.push_back(haf_grasp::transformed(g, world_from_camera.inverse()));
   CalcGraspsResult as_camera = cam.result;
   as_camera.grasps = cam.result.cloud_frame_grasps;
   expectSameGrasps(in_camera, as_camera, 1e-5);
@@ -436,7 +438,9 @@ TEST(GraspServer, FeedbackDuringTheSearch) {
   int intermediate = 0;
   for (std::size_t i = 0; i < progress.size(); ++i) {
     intermediate += progress[i] > 0.0f && progress[i] < 1.0f;
-    if (i > 0) EXPECT_GE(progress[i], progress[i - 1]);
+    if (i > 0) {
+      EXPECT_GE(progress[i], progress[i - 1]);
+    }
   }
   EXPECT_GE(intermediate, 5) << progress.size() << " feedback messages";
   ASSERT_FALSE(progress.empty());
@@ -520,23 +524,10 @@ TEST(GraspServer, PcdPathTopicAndMarkers) {
 }
 
 // ---- clients: grasp_client (C++ node/CLI) and scripts/grasp_client.py ----
-struct ShellRun {
-  int code = -1;
-  std::string out, err;
-};
+using ShellRun = haf_grasp::test::CommandResult;
 ShellRun shell(const std::string& cmd) {
-  ShellRun r;
-  const std::string err_file = "/tmp/haf_grasp_server_test_stderr_" + std::to_string(::getpid());
-  FILE* p = popen((cmd + " 2>" + err_file + " </dev/null").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream err(err_file);
-  std::getline(err, r.err, '\0');
-  return r;
+  static const std::string dir = haf_grasp::test::scratchDir("haf_grasp_server_test");
+  return haf_grasp::test::runCommand(cmd, dir);
 }
 
 void expectClientJson(const ShellRun& r, const std::vector<haf_grasp::Grasp>& ref) {

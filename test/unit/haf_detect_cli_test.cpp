@@ -15,10 +15,7 @@
 
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using CliRun = haf_grasp::test::CommandResult;
 
 std::string dir() {
   static const std::string d = haf_grasp::test::scratchDir("haf_cli_test");
@@ -26,19 +23,7 @@ std::string dir() {
 }
 
 CliRun run(const std::string& args) {
-  const std::string err_file = dir() + "/stderr.txt";
-  const std::string cmd = std::string(HAF_DETECT_BIN) + " " + args + " 2>" + err_file + " </dev/null";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_file);
-  std::getline(in, r.err, '\0');
-  return r;
+  return haf_grasp::test::runCommand(std::string(HAF_DETECT_BIN) + " " + args, dir());
 }
 
 std::string write(const std::string& name, const std::string& text) {

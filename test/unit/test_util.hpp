@@ -1,7 +1,11 @@
 // Helpers shared by the unit tests.
 #pragma once
 
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <array>
+#include <cstdio>
 
 #include <filesystem>
 #include <fstream>
@@ -22,6 +26,28 @@ inline std::string writeFile(const std::string& dir, const std::string& name, co
   const std::string path = dir + "/" + name;
   std::ofstream(path, std::ios::binary) << bytes;
   return path;
+}
+
+struct CommandResult {
+  int code = -1;  ///< exit status, -1 if it did not exit normally
+  std::string out, err;
+};
+
+/// Runs a shell command with no standard input, capturing stdout and (through a file in
+/// `scratch_dir`) stderr.
+inline CommandResult runCommand(const std::string& cmd, const std::string& scratch_dir) {
+  const std::string err_file = scratch_dir + "/stderr.txt";
+  CommandResult r;
+  FILE* p = popen((cmd + " 2>" + err_file + " </dev/null").c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(err_file);
+  std::getline(in, r.err, '\0');
+  return r;
 }
 
 }  // namespace test

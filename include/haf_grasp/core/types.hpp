@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <array>
 #include <cstdint>
@@ -27,5 +28,16 @@ struct Grasp {
   double width_fraction = 1.0;  ///< (0, 1]: pre-grasp opening as a fraction of the maximum (section 6)
   double opening_width = 0.0;   ///< [m] width_fraction * maximum opening width
 };
+
+/// The same grasp expressed in another frame: `t` maps points of the grasp's frame to the new
+/// one (points and directions move, scalars stay).
+inline Grasp transformed(const Grasp& grasp, const Eigen::Isometry3d& t) {
+  Grasp g = grasp;
+  g.center = t * grasp.center;
+  for (auto& f : g.finger_points) f = t * f;
+  g.approach = t.linear() * grasp.approach;
+  g.closing = t.linear() * grasp.closing;
+  return g;
+}
 
 }  // namespace haf_grasp

@@ -37,9 +37,6 @@ sensor_msgs::PointCloud2 cloudToMessage(const pcl::PointCloud<pcl::PointXYZ>& cl
 /// Applies `t` to every point (NaN stays NaN).
 void transformCloud(pcl::PointCloud<pcl::PointXYZ>& cloud, const Eigen::Isometry3d& t);
 
-/// The grasp's points and vectors mapped by `t` (roll, tilt and widths unchanged).
-Grasp transformGrasp(const Grasp& grasp, const Eigen::Isometry3d& t);
-
 /// Grasp in the frame of `header`; the pose's x axis = closing, z axis = -approach.
 haf_grasp::GraspMsg graspToMessage(const Grasp& grasp, const std_msgs::Header& header);
 
