@@ -37,19 +37,26 @@ std::vector<float> invertHeights(const std::vector<float>& in) {
   return out;
 }
 
-Dataset augment(const Dataset& in, const AugmentParameters& p) {
+Dataset augment(const Dataset& in, const AugmentParameters& p, std::vector<int>* source) {
   const int w = in.window;
   const std::size_t cells = static_cast<std::size_t>(w) * w;
   if (in.heights.size() != cells * in.size()) throw std::invalid_argument("augment: heights/labels size mismatch");
   Dataset out = in;
+  if (source) {
+    source->resize(in.size());
+    for (std::size_t i = 0; i < in.size(); ++i) (*source)[i] = static_cast<int>(i);
+  }
+  std::size_t current = 0;  // input example being transformed
   auto add = [&](const std::vector<float>& win, int label) {
     out.heights.insert(out.heights.end(), win.begin(), win.end());
     out.labels.push_back(label);
+    if (source) source->push_back(static_cast<int>(current));
   };
   auto each = [&](auto&& transform) {
     for (std::size_t i = 0; i < in.size(); ++i) {
       const std::vector<float> win(in.heights.begin() + static_cast<long>(i * cells),
                                    in.heights.begin() + static_cast<long>((i + 1) * cells));
+      current = i;
       transform(win, in.labels[i]);
     }
   };

@@ -153,8 +153,11 @@ FeatureMatrix computeFeatures(const Dataset& data, const FeatureSet& features) {
 
 TrainReport trainSvm(const FeatureMatrix& x_raw, const std::vector<int>& y,
                      const TrainParameters& p, const std::string& model_path,
-                     const std::string& range_path) {
+                     const std::string& range_path, const std::vector<int>& groups) {
   svm_set_print_string_function(&quiet);
+  if (!groups.empty() && groups.size() != y.size())
+    throw std::invalid_argument("trainSvm: " + std::to_string(groups.size()) + " groups for " +
+                                std::to_string(y.size()) + " rows");
   const RangeScaler scaler = RangeScaler::fit(x_raw);
   FeatureMatrix x = x_raw;
   scaler.apply(x);
@@ -176,6 +179,19 @@ TrainReport trainSvm(const FeatureMatrix& x_raw, const std::vector<int>& y,
     for (double c : p.c_grid)
       for (double gf : p.gamma_factors) grid.push_back({c, gf / static_cast<double>(x.cols())});
     const int k = std::max(2, p.folds);
+    // Fold of each CV example: its position modulo k, or a hash of its group (all copies of
+    // an augmented window in one fold, else CV scores copies of training rows).
+    std::vector<int> fold(cv_idx.size());
+    for (std::size_t i = 0; i < cv_idx.size(); ++i) {
+      if (groups.empty()) {
+        fold[i] = static_cast<int>(i % static_cast<std::size_t>(k));
+      } else {
+        std::uint64_t z = static_cast<std::uint64_t>(groups[static_cast<std::size_t>(cv_idx[i])]) + p.seed * 0x9E3779B97F4A7C15ull;
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        fold[i] = static_cast<int>((z ^ (z >> 31)) % static_cast<std::uint64_t>(k));
+      }
+    }
     if (grid.size() == 1) grid[0].acc = 0.0;  // one point: nothing to choose, no CV
     std::atomic<std::size_t> next{0};
     std::mutex error_mutex;
@@ -186,11 +202,13 @@ TrainReport trainSvm(const FeatureMatrix& x_raw, const std::vector<int>& y,
         svm_parameter param = baseParameters();
         param.C = grid[g].c;
         param.gamma = grid[g].gamma;
-        int correct = 0;
+        // Balanced accuracy (mean recall of the two classes): grouped folds need not be
+        // balanced even when the whole set is.
+        int right[2] = {0, 0}, count[2] = {0, 0};
         for (int f = 0; f < k; ++f) {
           std::vector<int> tr, te;
           for (std::size_t i = 0; i < cv_idx.size(); ++i)
-            (static_cast<int>(i % static_cast<std::size_t>(k)) == f ? te : tr).push_back(cv_idx[i]);
+            (fold[i] == f ? te : tr).push_back(cv_idx[i]);
           SvmData train_fold(x, y, tr), test_fold(x, y, te);
           if (const char* err = svm_check_parameter(&train_fold.problem, &param)) {
             std::lock_guard<std::mutex> lock(error_mutex);
@@ -198,11 +216,14 @@ TrainReport trainSvm(const FeatureMatrix& x_raw, const std::vector<int>& y,
             return;
           }
           svm_model* m = svm_train(&train_fold.problem, &param);
-          for (std::size_t i = 0; i < te.size(); ++i)
-            correct += svm_predict(m, test_fold.ptrs[i]) == test_fold.labels[i];
+          for (std::size_t i = 0; i < te.size(); ++i) {
+            const int cls = test_fold.labels[i] > 0 ? 1 : 0;
+            ++count[cls];
+            right[cls] += svm_predict(m, test_fold.ptrs[i]) == test_fold.labels[i];
+          }
           svm_free_and_destroy_model(&m);
         }
-        grid[g].acc = correct / static_cast<double>(cv_idx.size());
+        grid[g].acc = 0.5 * (right[0] / std::max(1.0, double(count[0])) + right[1] / std::max(1.0, double(count[1])));
       }
     };
     const int threads = std::max(1, p.threads > 0 ? p.threads : static_cast<int>(std::thread::hardware_concurrency()));

@@ -1,11 +1,13 @@
 #include "haf_grasp/training/judged_dataset.hpp"
 
 #include "haf_grasp/sim/error.hpp"
+#include "haf_grasp/training/augmentation.hpp"
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <numeric>
 #include <thread>
@@ -228,6 +230,61 @@ JudgedDataset balanced(const JudgedDataset& in, std::uint64_t seed, bool consist
     out.outcome.push_back(in.outcome[i]);
     out.consistent.push_back(in.consistent[i]);
   }
+  return out;
+}
+
+double NeighbourAgreement::accuracy() const {
+  const int n = std::accumulate(windows.begin(), windows.end(), 0);
+  return n > 0 ? std::accumulate(agreeing.begin(), agreeing.end(), 0) / static_cast<double>(n) : 0.0;
+}
+
+NeighbourAgreement neighbourAgreement(const Dataset& train, const Dataset& test, std::vector<double> edges,
+                                      int threads) {
+  if (train.window != test.window) throw std::invalid_argument("neighbourAgreement: window mismatch");
+  if (train.size() == 0) throw std::invalid_argument("neighbourAgreement: no training windows");
+  if (!std::is_sorted(edges.begin(), edges.end())) throw std::invalid_argument("neighbourAgreement: unsorted edges");
+  AugmentParameters mirrors_only;
+  mirrors_only.height_scales.clear();
+  mirrors_only.truncate_keep_rows = 0;
+  mirrors_only.invert_positives = false;
+  const Dataset ref = augment(train, mirrors_only);
+  const std::size_t cells = static_cast<std::size_t>(test.window) * test.window;
+  std::vector<int> bin(test.size()), agree(test.size());
+  std::atomic<std::size_t> next{0};
+  auto worker = [&]() {
+    for (std::size_t i = next++; i < test.size(); i = next++) {
+      const float* a = test.heights.data() + i * cells;
+      double best = std::numeric_limits<double>::infinity();
+      int label = 0;
+      for (std::size_t j = 0; j < ref.size(); ++j) {
+        const float* b = ref.heights.data() + j * cells;
+        double d = 0.0;
+        for (std::size_t k = 0; k < cells && d < best; ++k) {
+          const double e = static_cast<double>(a[k]) - b[k];
+          d += e * e;
+        }
+        if (d < best) {
+          best = d;
+          label = ref.labels[j];
+        }
+      }
+      const double rms = std::sqrt(best / static_cast<double>(cells));
+      bin[i] = static_cast<int>(std::upper_bound(edges.begin(), edges.end(), rms) - edges.begin());
+      agree[i] = label == test.labels[i];
+    }
+  };
+  const int t = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (int k = 0; k < t; ++k) pool.emplace_back(worker);
+  for (auto& th : pool) th.join();
+  NeighbourAgreement out;
+  out.windows.assign(edges.size() + 1, 0);
+  out.agreeing.assign(edges.size() + 1, 0);
+  for (std::size_t i = 0; i < test.size(); ++i) {
+    ++out.windows[static_cast<std::size_t>(bin[i])];
+    out.agreeing[static_cast<std::size_t>(bin[i])] += agree[i];
+  }
+  out.upper_edges = std::move(edges);
   return out;
 }
 

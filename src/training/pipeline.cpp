@@ -12,7 +12,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <memory>
+#include <numeric>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
@@ -51,12 +53,12 @@ const char* outcomeName(int o) {
 /// Trains on `train`, writes the model folder `dir`, evaluates on `test`.
 ModelScore trainAndTest(const std::string& name, const Dataset& train, const Dataset& test,
                         const FeatureSet& features, const TrainParameters& tp, const std::string& dir,
-                        const Dataset* test_all = nullptr) {
+                        const std::vector<int>& groups, const Dataset* test_all = nullptr) {
   std::filesystem::create_directories(dir);
   const ModelFiles files = ModelFiles::inFolder(dir);
   features.save(files.features);
   const FeatureMatrix x = computeFeatures(train, features);
-  const TrainReport rep = trainSvm(x, train.labels, tp, files.model, files.range);
+  const TrainReport rep = trainSvm(x, train.labels, tp, files.model, files.range, groups);
   const SvmClassifier svm(files.model, files.range, features.size());
   const FeatureMatrix xt = computeFeatures(test, features);
   ModelScore s;
@@ -66,6 +68,7 @@ ModelScore trainAndTest(const std::string& name, const Dataset& train, const Dat
   s.c = rep.c;
   s.gamma = rep.gamma;
   s.cv_accuracy = rep.cv_accuracy;
+  s.train_examples = rep.train_examples;
   s.test = evaluate(svm, xt, test.labels);
   if (test_all) s.test_all = evaluate(svm, computeFeatures(*test_all, features), test_all->labels);
   return s;
@@ -265,10 +268,11 @@ PipelineParameters PipelineParameters::full() {
   p.train.folds = 4;
   p.train.cv_examples = 4000;
   // Support vectors x features is the detection cost: 6 000 examples gave 2 641 SVs (86.3 %)
-  // and a 1.34 s full-profile search; 3 500 give 1 651 SVs (84.3 %) within the 1 s target.
-  p.train.max_train = 3500;
+  // and a 1.34 s full-profile search; with grouped CV (C = 4), 3 500 gave 1 811 SVs and
+  // 0.96 s, too close to the 1 s target; 3 200 keep about 1 650.
+  p.train.max_train = 3200;
   p.eval_max_train = 5000;
-  p.bench_rounds = 20;
+  p.bench_rounds = 40;
   return p;
 }
 
@@ -285,6 +289,7 @@ PipelineParameters PipelineParameters::quick() {
   p.candidates.shaf_fraction = 0.05;
   p.features = 40;
   p.feature_counts = {2, 5, 10, 20, 40};
+  p.curve_sizes = {60};
   p.max_correlation = 0.85;
   p.max_shaf_fraction = 0.25;
   p.selection_pool = 12000;
@@ -334,7 +339,8 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
   rep.test_positives = test.data.positives();
 
   // 2. Augmentation (training only).
-  const Dataset train = augment(train_bal.data, p.augment);
+  std::vector<int> source;  // CV folds keep the augmented copies of a window together
+  const Dataset train = augment(train_bal.data, p.augment, &source);
   rep.train_examples_augmented = static_cast<int>(train.size());
   log << "haf_train: " << rep.train_examples_judged << " judged, " << rep.train_examples_balanced << " balanced, "
       << rep.train_examples_augmented << " after augmentation; " << rep.test_examples << " test\n";
@@ -397,13 +403,49 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
   // 5-6. The shipped model.
   log << "haf_train: training the model (" << best.size() << " features)\n" << std::flush;
   const FeatureSet selected = subset(cand, best, window);
-  rep.model = trainAndTest("HAF+SHAF (shipped)", train, test.data, selected, p.train, out_dir, &test_all.data);
+  rep.model = trainAndTest("HAF+SHAF (shipped)", train, test.data, selected, p.train, out_dir, source, &test_all.data);
   const double gamma_factor = rep.model.gamma * selected.size();
 
   // Evaluations. Table 2: raw heights.
   log << "haf_train: raw-heights SVM (Table 2)\n" << std::flush;
   rep.raw_heights = trainAndTest("raw 14x14 heights", train, test.data, rawHeightFeatures(window), p.train,
-                                 work_dir + "/raw_heights", &test_all.data);
+                                 work_dir + "/raw_heights", source, &test_all.data);
+  // Table 2 against the training-set size: seeded subsets of the balanced windows, augmented
+  // the same way, each SVM with its own full-size C and gamma (the paper's gap might be a
+  // small-data effect; this shows whether it is one on our data).
+  for (int n : p.curve_sizes) {
+    if (n >= static_cast<int>(train_bal.data.size())) continue;
+    std::vector<std::size_t> idx(train_bal.data.size());
+    std::iota(idx.begin(), idx.end(), std::size_t{0});
+    sim::Rng rng(p.seed * 7919 + static_cast<std::uint64_t>(n));
+    for (std::size_t i = idx.size(); i > 1; --i)
+      std::swap(idx[i - 1], idx[static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(i) - 1))]);
+    idx.resize(static_cast<std::size_t>(n));
+    Dataset sub;
+    sub.window = window;
+    const std::size_t cells = static_cast<std::size_t>(window) * window;
+    for (std::size_t i : idx) {
+      sub.heights.insert(sub.heights.end(), train_bal.data.heights.begin() + static_cast<long>(i * cells),
+                         train_bal.data.heights.begin() + static_cast<long>((i + 1) * cells));
+      sub.labels.push_back(train_bal.data.labels[i]);
+    }
+    std::vector<int> sub_source;
+    const Dataset sub_train = augment(sub, p.augment, &sub_source);
+    log << "haf_train: " << n << " training windows, HAF and raw heights\n" << std::flush;
+    for (const ModelScore* base : {&rep.model, &rep.raw_heights}) {
+      TrainParameters tp = p.train;
+      tp.c_grid = {base->c};
+      tp.gamma_factors = {base->gamma * base->features};
+      tp.max_train = std::numeric_limits<int>::max();
+      const bool haf = base == &rep.model;
+      ModelScore s = trainAndTest(base->name, sub_train, test.data, haf ? selected : rawHeightFeatures(window), tp,
+                                  work_dir + "/curve_" + std::to_string(n) + (haf ? "_haf" : "_raw"), sub_source);
+      s.features = n;  // reported as the training-set size
+      (haf ? rep.curve_haf : rep.curve_raw).push_back(s);
+    }
+  }
+  // How far the window determines the label: nearest judged training window of each test window.
+  rep.neighbours = neighbourAgreement(train_raw.data, test.data, {0.002, 0.004, 0.006, 0.01, 0.015, 0.02}, p.threads);
   // Tables 3/4: accuracy against the number of top features, fixed C and gamma factor.
   TrainParameters fixed_tp = p.train;
   fixed_tp.c_grid = {rep.model.c};
@@ -414,13 +456,13 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
     log << "haf_train: top " << k << " features\n" << std::flush;
     rep.by_feature_count.push_back(trainAndTest("top " + std::to_string(k), train, test.data,
                                                 subset(cand, std::vector<int>(ranked.begin(), ranked.begin() + k), window),
-                                                fixed_tp, work_dir + "/top_" + std::to_string(k)));
+                                                fixed_tp, work_dir + "/top_" + std::to_string(k), source));
   }
   // Section 5.2: HAF only against HAF + SHAF, same size and SVM settings.
   log << "haf_train: HAF only (section 5.2)\n" << std::flush;
   rep.haf_only = trainAndTest("HAF only", train, test.data, subset(cand, haf_only_idx, window), fixed_tp,
-                              work_dir + "/haf_only");
-  ModelScore combined_fixed = trainAndTest("HAF+SHAF", train, test.data, selected, fixed_tp, work_dir + "/haf_shaf");
+                              work_dir + "/haf_only", source);
+  ModelScore combined_fixed = trainAndTest("HAF+SHAF", train, test.data, selected, fixed_tp, work_dir + "/haf_shaf", source);
 
   // Per scene type and outcome on the test split (shipped model).
   Eigen::VectorXd dec;
@@ -554,7 +596,36 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
        << " | " << pct(s->test.recall()) << " | " << s->support_vectors << " | " << pct(s->test_all.accuracy()) << " ("
        << test_all.data.size() << ") |\n";
   md << "\nPaper: 64.05 % (grid heights) against 85.74 % (HAF). Both SVMs here get the same examples and the same "
-        "C/gamma grid search.\n\n## Tables 3/4: accuracy against the number of top features\n\n"
+        "C/gamma grid search.\n\n";
+  if (!rep.curve_haf.empty()) {
+    md << "Against the number of judged training windows (seeded subsets of the balanced set, augmented as above, "
+          "each SVM with its own C and gamma from the full-size search; the last row is the full set):\n\n"
+          "| training windows (augmented) | HAF+SHAF | raw heights | HAF − raw |\n|---|---|---|---|\n";
+    for (std::size_t i = 0; i < rep.curve_haf.size(); ++i)
+      md << "| " << rep.curve_haf[i].features << " (" << rep.curve_haf[i].train_examples << ") | "
+         << pct(rep.curve_haf[i].test.accuracy()) << " | " << pct(rep.curve_raw[i].test.accuracy()) << " | "
+         << fixed(100.0 * (rep.curve_haf[i].test.accuracy() - rep.curve_raw[i].test.accuracy()), 1) << " points |\n";
+    md << "| " << rep.train_examples_balanced << " (" << rep.train_examples_augmented << ", " << rep.model.train_examples
+       << " used) | " << pct(rep.model.test.accuracy()) << " | " << pct(rep.raw_heights.test.accuracy()) << " | "
+       << fixed(100.0 * (rep.model.test.accuracy() - rep.raw_heights.test.accuracy()), 1) << " points |\n\n";
+  }
+  {
+    const NeighbourAgreement& nb = rep.neighbours;
+    md << "**How far does the window determine the label?** For each test window, the nearest of the "
+       << train_raw.data.size() << " judged training windows (and their mirror images), by RMS height difference over "
+          "the 14×14 cells, and whether its judge label is the same. Near-identical windows that the judge labels "
+          "differently bound what any classifier of the window can reach; far ones show where training data is "
+          "thin. 1-NN accuracy overall: "
+       << pct(nb.accuracy()) << ".\n\n| RMS distance to the nearest training window | test windows | same label |\n|---|---|---|\n";
+    double lo = 0.0;
+    for (std::size_t b = 0; b < nb.windows.size(); ++b) {
+      md << "| " << fixed(lo * 1000, 0) << (b < nb.upper_edges.size() ? "–" + fixed(nb.upper_edges[b] * 1000, 0) + " mm" : " mm and more")
+         << " | " << nb.windows[b] << " | " << (nb.windows[b] ? pct(nb.agreeing[b] / double(nb.windows[b])) : "–") << " |\n";
+      if (b < nb.upper_edges.size()) lo = nb.upper_edges[b];
+    }
+    md << "\n";
+  }
+  md << "## Tables 3/4: accuracy against the number of top features\n\n"
      << (decorrelated_count >= 0 && decorrelated_count < needed
              ? "The first " + std::to_string(decorrelated_count) +
                    " features passed the redundancy filter; the list continues in plain F-score order. "

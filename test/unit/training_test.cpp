@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <set>
 #include <sstream>
 
@@ -31,6 +32,17 @@ std::vector<float> ramp(int w) {
   return v;
 }
 
+// Two 4x4 windows: the ramp and a flat 1 cm, with the given labels.
+Dataset rampAndFlat(int first_label, int second_label) {
+  Dataset d;
+  d.window = 4;
+  d.heights = ramp(4);
+  const std::vector<float> second(16, 0.01f);
+  d.heights.insert(d.heights.end(), second.begin(), second.end());
+  d.labels = {first_label, second_label};
+  return d;
+}
+
 }  // namespace
 
 TEST(Augmentation, WindowTransformsByHand) {
@@ -43,12 +55,7 @@ TEST(Augmentation, WindowTransformsByHand) {
 }
 
 TEST(Augmentation, CountsAndLabels) {
-  Dataset d;
-  d.window = 4;
-  d.heights = ramp(4);
-  const std::vector<float> second(16, 0.01f);
-  d.heights.insert(d.heights.end(), second.begin(), second.end());
-  d.labels = {1, -1};
+  const Dataset d = rampAndFlat(1, -1);
   AugmentParameters p;
   p.truncate_keep_rows = 1;
   const Dataset a = augment(d, p);
@@ -63,6 +70,67 @@ TEST(Augmentation, CountsAndLabels) {
   // Inverted positive: max (15) - h.
   EXPECT_FLOAT_EQ(a.heights[(a.size() - 1) * 16 + 0], 15.0f);
   EXPECT_FLOAT_EQ(a.heights[(a.size() - 1) * 16 + 15], 0.0f);
+}
+
+TEST(Augmentation, SourceNamesTheOriginalOfEveryCopy) {
+  const Dataset d = rampAndFlat(-1, 1);
+  AugmentParameters p;
+  p.truncate_keep_rows = 1;
+  std::vector<int> source;
+  const Dataset a = augment(d, p, &source);
+  ASSERT_EQ(source.size(), a.size());
+  // Originals 0, 1; then 3 mirrors, 2 scales, 1 truncation, each for 0 then 1; then the
+  // inverted positive, which is example 1.
+  const std::vector<int> expected{0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 1};
+  EXPECT_EQ(source, expected);
+}
+
+TEST(NeighbourAgreement, BinsByDistanceAndComparesLabels) {
+  // Training: a flat window at 0 (+1) and one at 5 cm (-1). Mirrors change nothing here.
+  Dataset train;
+  train.window = 2;
+  train.heights = {0, 0, 0, 0, 0.05f, 0.05f, 0.05f, 0.05f};
+  train.labels = {1, -1};
+  // Test: 1 mm from the first (+1: agrees), 3 mm from the second (+1: disagrees), and a
+  // window 2.5 cm from both (RMS) whose nearest is the first (tie broken by the first found).
+  Dataset test;
+  test.window = 2;
+  test.heights = {0.001f, 0.001f, 0.001f, 0.001f, 0.047f, 0.047f, 0.047f, 0.047f, 0.025f, 0.025f, 0.025f, 0.025f};
+  test.labels = {1, 1, -1};
+  const NeighbourAgreement nb = neighbourAgreement(train, test, {0.002, 0.004}, 2);
+  ASSERT_EQ(nb.windows.size(), 3u);
+  EXPECT_EQ(nb.windows, (std::vector<int>{1, 1, 1}));
+  EXPECT_EQ(nb.agreeing, (std::vector<int>{1, 0, 0}));
+  EXPECT_NEAR(nb.accuracy(), 1.0 / 3.0, 1e-12);
+  EXPECT_THROW(neighbourAgreement(train, test, {0.004, 0.002}), std::invalid_argument);
+}
+
+TEST(TrainSvm, GroupedFoldsKeepCopiesOutOfTheirOwnTestFold) {
+  // Labels are noise, and every row has an exact copy. Per-row folds put most copies in the
+  // other folds, so a tight RBF memorises them and CV looks far better than chance; with the
+  // copies grouped, CV sees only unseen rows and stays near 50 %.
+  const int n = 200;
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  FeatureMatrix x(2 * n, 3);
+  std::vector<int> y(2 * n), groups(2 * n);
+  for (int i = 0; i < n; ++i) {
+    for (int c = 0; c < 3; ++c) x(i, c) = x(n + i, c) = u(rng);
+    y[static_cast<std::size_t>(i)] = y[static_cast<std::size_t>(n + i)] = (rng() & 1) ? 1 : -1;
+    groups[static_cast<std::size_t>(i)] = groups[static_cast<std::size_t>(n + i)] = i;
+  }
+  TrainParameters tp;
+  tp.c_grid = {1024, 2048};
+  tp.gamma_factors = {300};
+  tp.folds = 4;
+  tp.cv_examples = 2 * n;
+  tp.threads = 2;
+  const std::string dir = test::scratchDir("haf_grouped_cv");
+  const TrainReport leaky = trainSvm(x, y, tp, dir + "/a.svm", dir + "/a.range");
+  const TrainReport grouped = trainSvm(x, y, tp, dir + "/b.svm", dir + "/b.range", groups);
+  EXPECT_GT(leaky.cv_accuracy, 0.65) << leaky.cv_accuracy;
+  EXPECT_LT(grouped.cv_accuracy, 0.62) << grouped.cv_accuracy;
+  EXPECT_THROW(trainSvm(x, y, tp, dir + "/c.svm", dir + "/c.range", std::vector<int>(3, 0)), std::invalid_argument);
 }
 
 TEST(Candidates, SeventyThousandDistinctWithShaf) {

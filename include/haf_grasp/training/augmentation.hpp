@@ -27,7 +27,9 @@ struct AugmentParameters {
 
 /// Returns the originals followed by their transforms (order: per example, originals in the
 /// input order first, then each transform for every example). Deterministic.
-Dataset augment(const Dataset& in, const AugmentParameters& params);
+/// @p source (optional) receives, per output example, the index of the input example it was
+/// made from, so that cross-validation can keep all copies of a window in one fold.
+Dataset augment(const Dataset& in, const AugmentParameters& params, std::vector<int>* source = nullptr);
 
 /// Single-window transforms (row-major W x W), exposed for tests.
 std::vector<float> mirrorColumns(const std::vector<float>& window, int w);

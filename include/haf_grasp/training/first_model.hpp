@@ -64,9 +64,12 @@ struct TrainReport {
 };
 
 /// Scales (range [-1, 1]), grid-searches C and gamma by k-fold CV, trains the final model and
-/// writes model_path and range_path. @throw std::runtime_error on failure.
+/// writes model_path and range_path. @p groups (optional, one per row): rows with the same
+/// group, e.g. the augmented copies of one window, always fall in the same CV fold; without
+/// it every row is its own group. @throw std::runtime_error on failure.
 TrainReport trainSvm(const FeatureMatrix& x, const std::vector<int>& y, const TrainParameters& p,
-                     const std::string& model_path, const std::string& range_path);
+                     const std::string& model_path, const std::string& range_path,
+                     const std::vector<int>& groups = {});
 
 struct Metrics {
   int tp = 0, fp = 0, tn = 0, fn = 0;

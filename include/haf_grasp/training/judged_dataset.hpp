@@ -69,6 +69,20 @@ JudgedDataset generateJudgedDataset(const sim::ObjectSet& procedural, const sim:
 /// with @p consistent_only, examples whose shifted grasps ended differently are left out.
 JudgedDataset balanced(const JudgedDataset& in, std::uint64_t seed, bool consistent_only);
 
+/// How well the window determines the judge's label: for every test window, the nearest
+/// training window (RMS height difference over the window, training windows also mirrored
+/// about both axes, which keeps a parallel gripper's label) and whether its label agrees.
+/// Binned by that distance; near-identical windows with different labels bound the accuracy
+/// any classifier of the window can reach. The last bin is open-ended.
+struct NeighbourAgreement {
+  std::vector<double> upper_edges;  ///< [m] RMS distance bins: [0, e0), [e0, e1), ..., [e_last, inf)
+  std::vector<int> windows;         ///< test windows per bin (size upper_edges + 1)
+  std::vector<int> agreeing;        ///< of them, with the nearest neighbour's label
+  double accuracy() const;          ///< 1-NN accuracy over all bins
+};
+NeighbourAgreement neighbourAgreement(const Dataset& train, const Dataset& test, std::vector<double> upper_edges,
+                                      int threads = 0);
+
 /// Splits a loaded mesh set into two disjoint sets by name (every k-th object, sorted by name,
 /// goes to the second set), so that training and test scenes use different objects.
 void splitObjects(const sim::ObjectSet& all, int every_kth, sim::ObjectSet& first, sim::ObjectSet& second);

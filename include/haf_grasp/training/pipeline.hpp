@@ -37,6 +37,8 @@ struct PipelineParameters {
   int selection_rows = 3000;           ///< training rows used for the correlations
   int features = 100;                  ///< top-N F-score features in the shipped model
   std::vector<int> feature_counts{2, 3, 5, 6, 10, 12, 20, 50, 100, 300};
+  /// Table 2 repeated on this many balanced training windows (before augmentation); {} = skip.
+  std::vector<int> curve_sizes{100, 300, 1000};
   TrainParameters train;               ///< the shipped model (and the raw-heights baseline)
   int eval_max_train = 4000;           ///< training examples of the Table 3/4 and 5.2 SVMs
   int bench_rounds = 20;               ///< clutter-removal rounds per scene type; 0 = skip
@@ -57,6 +59,7 @@ struct ModelScore {
   int features = 0;
   int support_vectors = 0;
   double c = 0, gamma = 0, cv_accuracy = 0;
+  int train_examples = 0;  ///< rows the final SVM was trained on
   Metrics test;       ///< balanced test split (consistent labels when consistent_only)
   Metrics test_all;   ///< balanced test split including inconsistent labels (where computed)
 };
@@ -73,6 +76,8 @@ struct PipelineReport {
   int train_scenes = 0, test_scenes = 0, scenes_failed = 0;
   int candidates = 0;
   ModelScore model, raw_heights, haf_only;
+  NeighbourAgreement neighbours;  ///< test windows against their nearest judged training window
+  std::vector<ModelScore> curve_haf, curve_raw;  ///< Table 2 against training-set size (features = windows)
   std::vector<ModelScore> by_feature_count;
   std::vector<BenchScore> bench;
   double minutes = 0;
