@@ -263,14 +263,17 @@ PipelineParameters PipelineParameters::full() {
   p.max_correlation = 0.85;
   p.max_shaf_fraction = 0.25;
   p.selection_pool = 12000;
-  p.train.c_grid = {4, 16, 64, 256, 1024};
+  // C >= 16: grouped CV picks C = 4 when offered. That model has the same judge-label accuracy
+  // (84.0 % against 84.3 %) but a flatter decision landscape: the detector then picks a roll
+  // 15 degrees off across a rotated box and grasps at object edges (grasp_detector_test,
+  // RotatedBoxIsGraspedAcrossItsShortSide and RealCloudsTopGraspIsOnAnObject fail).
+  p.train.c_grid = {16, 64, 256, 1024};
   p.train.gamma_factors = {0.5, 1, 2, 4};
   p.train.folds = 4;
   p.train.cv_examples = 4000;
   // Support vectors x features is the detection cost: 6 000 examples gave 2 641 SVs (86.3 %)
-  // and a 1.34 s full-profile search; with grouped CV (C = 4), 3 500 gave 1 811 SVs and
-  // 0.96 s, too close to the 1 s target; 3 200 keep about 1 650.
-  p.train.max_train = 3200;
+  // and a 1.34 s full-profile search; 3 500 give 1 651 SVs (84.3 %) within the 1 s target.
+  p.train.max_train = 3500;
   p.eval_max_train = 5000;
   p.bench_rounds = 40;
   return p;
