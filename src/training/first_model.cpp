@@ -62,6 +62,20 @@ void Dataset::append(const Dataset& other) {
   labels.insert(labels.end(), other.labels.begin(), other.labels.end());
 }
 
+Dataset Dataset::rows(const std::vector<std::size_t>& indices) const {
+  Dataset out;
+  out.window = window;
+  const std::size_t cells = static_cast<std::size_t>(window) * window;
+  out.heights.reserve(indices.size() * cells);
+  out.labels.reserve(indices.size());
+  for (std::size_t i : indices) {
+    out.heights.insert(out.heights.end(), heights.begin() + static_cast<long>(i * cells),
+                       heights.begin() + static_cast<long>((i + 1) * cells));
+    out.labels.push_back(labels[i]);
+  }
+  return out;
+}
+
 Dataset generateDataset(std::uint64_t seed, const DatasetParameters& params) {
   const int w = params.grid.window;
   std::vector<Dataset> per_scene(static_cast<std::size_t>(params.scenes));
@@ -124,15 +138,7 @@ Dataset generateDataset(std::uint64_t seed, const DatasetParameters& params) {
   std::vector<std::size_t> keep(pos.begin(), pos.begin() + static_cast<long>(n));
   keep.insert(keep.end(), neg.begin(), neg.begin() + static_cast<long>(n));
   std::sort(keep.begin(), keep.end());
-  Dataset out;
-  out.window = w;
-  const std::size_t cells = static_cast<std::size_t>(w) * w;
-  for (std::size_t i : keep) {
-    out.heights.insert(out.heights.end(), all.heights.begin() + static_cast<long>(i * cells),
-                       all.heights.begin() + static_cast<long>((i + 1) * cells));
-    out.labels.push_back(all.labels[i]);
-  }
-  return out;
+  return all.rows(keep);
 }
 
 FeatureMatrix computeFeatures(const Dataset& data, const FeatureSet& features) {

@@ -217,15 +217,11 @@ JudgedDataset balanced(const JudgedDataset& in, std::uint64_t seed, bool consist
   keep.insert(keep.end(), neg.begin(), neg.begin() + static_cast<long>(n));
   std::sort(keep.begin(), keep.end());
   JudgedDataset out;
-  out.data.window = in.data.window;
+  out.data = in.data.rows(keep);
   out.scenes_ok = in.scenes_ok;
   out.scenes_failed = in.scenes_failed;
   out.judge_seconds = in.judge_seconds;
-  const std::size_t cells = static_cast<std::size_t>(in.data.window) * in.data.window;
   for (std::size_t i : keep) {
-    out.data.heights.insert(out.data.heights.end(), in.data.heights.begin() + static_cast<long>(i * cells),
-                            in.data.heights.begin() + static_cast<long>((i + 1) * cells));
-    out.data.labels.push_back(in.data.labels[i]);
     out.scene_type.push_back(in.scene_type[i]);
     out.outcome.push_back(in.outcome[i]);
     out.consistent.push_back(in.consistent[i]);

@@ -377,16 +377,10 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
       return out;
     };
     if (!(p.max_correlation < 1.0)) return capped(pool);
-    Dataset sample;
-    sample.window = train.window;
-    const std::size_t cells = static_cast<std::size_t>(train.window) * train.window;
     const std::size_t stride = std::max<std::size_t>(1, train.size() / static_cast<std::size_t>(p.selection_rows));
-    for (std::size_t i = 0; i < train.size(); i += stride) {
-      sample.heights.insert(sample.heights.end(), train.heights.begin() + static_cast<long>(i * cells),
-                            train.heights.begin() + static_cast<long>((i + 1) * cells));
-      sample.labels.push_back(train.labels[i]);
-    }
-    const FeatureMatrix v = computeFeatures(sample, subset(cand, pool, window));
+    std::vector<std::size_t> sample;
+    for (std::size_t i = 0; i < train.size(); i += stride) sample.push_back(i);
+    const FeatureMatrix v = computeFeatures(train.rows(sample), subset(cand, pool, window));
     std::vector<int> order;
     for (int j : decorrelatedOrder(v, static_cast<int>(pool.size()), p.max_correlation))
       order.push_back(pool[static_cast<std::size_t>(j)]);
@@ -424,28 +418,19 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
     for (std::size_t i = idx.size(); i > 1; --i)
       std::swap(idx[i - 1], idx[static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(i) - 1))]);
     idx.resize(static_cast<std::size_t>(n));
-    Dataset sub;
-    sub.window = window;
-    const std::size_t cells = static_cast<std::size_t>(window) * window;
-    for (std::size_t i : idx) {
-      sub.heights.insert(sub.heights.end(), train_bal.data.heights.begin() + static_cast<long>(i * cells),
-                         train_bal.data.heights.begin() + static_cast<long>((i + 1) * cells));
-      sub.labels.push_back(train_bal.data.labels[i]);
-    }
     std::vector<int> sub_source;
-    const Dataset sub_train = augment(sub, p.augment, &sub_source);
+    const Dataset sub_train = augment(train_bal.data.rows(idx), p.augment, &sub_source);
     log << "haf_train: " << n << " training windows, HAF and raw heights\n" << std::flush;
-    for (const ModelScore* base : {&rep.model, &rep.raw_heights}) {
+    // Each SVM with the C and gamma of its full-size counterpart, on every augmented row.
+    auto atSize = [&](const ModelScore& full, const FeatureSet& features, const char* tag) {
       TrainParameters tp = p.train;
-      tp.c_grid = {base->c};
-      tp.gamma_factors = {base->gamma * base->features};
+      tp.c_grid = {full.c};
+      tp.gamma_factors = {full.gamma * full.features};
       tp.max_train = std::numeric_limits<int>::max();
-      const bool haf = base == &rep.model;
-      ModelScore s = trainAndTest(base->name, sub_train, test.data, haf ? selected : rawHeightFeatures(window), tp,
-                                  work_dir + "/curve_" + std::to_string(n) + (haf ? "_haf" : "_raw"), sub_source);
-      s.features = n;  // reported as the training-set size
-      (haf ? rep.curve_haf : rep.curve_raw).push_back(s);
-    }
+      return trainAndTest(full.name, sub_train, test.data, features, tp,
+                          work_dir + "/curve_" + std::to_string(n) + tag, sub_source);
+    };
+    rep.curve.push_back({n, atSize(rep.model, selected, "_haf"), atSize(rep.raw_heights, rawHeightFeatures(window), "_raw")});
   }
   // How far the window determines the label: nearest judged training window of each test window.
   rep.neighbours = neighbourAgreement(train_raw.data, test.data, {0.002, 0.004, 0.006, 0.01, 0.015, 0.02}, p.threads);
@@ -600,14 +585,14 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
        << test_all.data.size() << ") |\n";
   md << "\nPaper: 64.05 % (grid heights) against 85.74 % (HAF). Both SVMs here get the same examples and the same "
         "C/gamma grid search.\n\n";
-  if (!rep.curve_haf.empty()) {
+  if (!rep.curve.empty()) {
     md << "Against the number of judged training windows (seeded subsets of the balanced set, augmented as above, "
           "each SVM with its own C and gamma from the full-size search; the last row is the full set):\n\n"
           "| training windows (augmented) | HAF+SHAF | raw heights | HAF − raw |\n|---|---|---|---|\n";
-    for (std::size_t i = 0; i < rep.curve_haf.size(); ++i)
-      md << "| " << rep.curve_haf[i].features << " (" << rep.curve_haf[i].train_examples << ") | "
-         << pct(rep.curve_haf[i].test.accuracy()) << " | " << pct(rep.curve_raw[i].test.accuracy()) << " | "
-         << fixed(100.0 * (rep.curve_haf[i].test.accuracy() - rep.curve_raw[i].test.accuracy()), 1) << " points |\n";
+    for (const CurvePoint& c : rep.curve)
+      md << "| " << c.windows << " (" << c.haf.train_examples << ") | " << pct(c.haf.test.accuracy()) << " | "
+         << pct(c.raw.test.accuracy()) << " | " << fixed(100.0 * (c.haf.test.accuracy() - c.raw.test.accuracy()), 1)
+         << " points |\n";
     md << "| " << rep.train_examples_balanced << " (" << rep.train_examples_augmented << ", " << rep.model.train_examples
        << " used) | " << pct(rep.model.test.accuracy()) << " | " << pct(rep.raw_heights.test.accuracy()) << " | "
        << fixed(100.0 * (rep.model.test.accuracy() - rep.raw_heights.test.accuracy()), 1) << " points |\n\n";

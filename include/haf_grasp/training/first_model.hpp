@@ -24,6 +24,8 @@ struct Dataset {
   std::size_t size() const { return labels.size(); }
   int positives() const;
   void append(const Dataset& other);
+  /// The examples at @p indices (in that order), same window.
+  Dataset rows(const std::vector<std::size_t>& indices) const;
 };
 
 struct DatasetParameters {

@@ -64,6 +64,12 @@ struct ModelScore {
   Metrics test_all;   ///< balanced test split including inconsistent labels (where computed)
 };
 
+/// Table 2 at one training-set size: HAF+SHAF and raw heights on the same judged windows.
+struct CurvePoint {
+  int windows = 0;  ///< balanced judged windows, before augmentation
+  ModelScore haf, raw;
+};
+
 struct BenchScore {
   std::string scene, method;
   int attempts = 0, successes = 0, placed = 0, removed = 0;
@@ -77,7 +83,7 @@ struct PipelineReport {
   int candidates = 0;
   ModelScore model, raw_heights, haf_only;
   NeighbourAgreement neighbours;  ///< test windows against their nearest judged training window
-  std::vector<ModelScore> curve_haf, curve_raw;  ///< Table 2 against training-set size (features = windows)
+  std::vector<CurvePoint> curve;  ///< Table 2 against training-set size
   std::vector<ModelScore> by_feature_count;
   std::vector<BenchScore> bench;
   double minutes = 0;
