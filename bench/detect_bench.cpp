@@ -24,13 +24,14 @@ const pcl::PointCloud<pcl::PointXYZ>& cloud(const std::string& name) {
   return it->second;
 }
 
-void detect(benchmark::State& state, const std::string& name, bool full, int threads) {
+void detect(benchmark::State& state, const std::string& name, bool full, int threads, bool prefilter = true) {
   if (!std::filesystem::exists(kClouds + name + ".pcd")) {
     state.SkipWithError(("no " + kClouds + name + ".pcd").c_str());
     return;
   }
   DetectorParameters p = full ? DetectorParameters::full() : DetectorParameters::top();
   p.threads = threads;
+  p.use_prefilter = prefilter;  // false: every window through the full SVM (no first stage)
   const GraspDetector d = GraspDetector::fromModelDir(kModel, p);
   const auto& c = cloud(name);
   long windows = 0;
@@ -49,5 +50,7 @@ BENCHMARK_CAPTURE(detect, table2_top, std::string("table2_kinect"), false, 0)->U
 BENCHMARK_CAPTURE(detect, table1_full, std::string("table1_kinect"), true, 0)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(detect, table2_full, std::string("table2_kinect"), true, 0)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_CAPTURE(detect, table1_top_1thread, std::string("table1_kinect"), false, 1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(detect, table1_top_no_prefilter, std::string("table1_kinect"), false, 0, false)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(detect, table1_full_no_prefilter, std::string("table1_kinect"), true, 0, false)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

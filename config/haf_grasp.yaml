@@ -19,6 +19,7 @@ max_auto_search_size: 0.60  # [m] cap of each side of the automatic search area
 min_center_height: 0.02     # [m] grasp centres lower than this above the table are not tested
 max_opening_width: 0.10     # [m] fully open gripper (the model was trained for 0.10)
 threads: 0                  # detector worker threads; 0 = all cores
+use_prefilter: true         # classify through the model's first stage (prefilter.svm) when it has one
 
 # Topic and PCD-path inputs (goals carry their own max_time / threshold).
 max_time: 10.0              # [s] time budget; best-so-far after it

@@ -66,7 +66,7 @@ using cli::UsageError;
 const char* kUsageText =
     "usage: haf_detect CLOUD.pcd [CAMERA_POSE.json] [--top K] [--fit-table] [--search-center X Y Z]\n"
     "                  [--search-size SX SY] [--profile top|full] [--png FILE] [--model DIR]\n"
-    "                  [--max-time S] [--threshold Q] [--threads N] [--min-height M]";
+    "                  [--max-time S] [--threshold Q] [--threads N] [--min-height M] [--no-prefilter]";
 
 using cli::number;
 
@@ -78,6 +78,7 @@ int run(const std::vector<std::string>& args) {
   Eigen::Vector2d size(0, 0);
   int top_k = p.top_k, threads = 0;
   double max_time = p.max_time, threshold = 0.0, min_height = p.min_center_height;
+  bool use_prefilter = true;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> const std::string& {
@@ -117,6 +118,8 @@ int run(const std::vector<std::string>& args) {
       threads = static_cast<int>(t);
     } else if (a == "--min-height") {
       min_height = number(a, value());
+    } else if (a == "--no-prefilter") {
+      use_prefilter = false;
     } else if (!a.empty() && a[0] == '-') {
       throw UsageError("unknown option '" + a + "'");
     } else if (cloud_path.empty()) {
@@ -141,6 +144,7 @@ int run(const std::vector<std::string>& args) {
   p.quality_threshold = threshold;
   p.threads = threads;
   p.min_center_height = min_height;
+  p.use_prefilter = use_prefilter;
   if (!pose_path.empty()) {
     p.table_from_input_set = true;
     p.table_from_input = loadCameraPose(pose_path);

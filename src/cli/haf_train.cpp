@@ -9,6 +9,7 @@
 //                   [--features N] [--max-correlation PERCENT] [--max-shaf PERCENT] [--selection-pool N]
 //                       (feature selection)   [--max-train N]  (examples for the final SVM)
 //                   [--focused PERCENT]  (share of judged windows drawn among protruding ones)
+//                   [--prefilter-scenes N]  (scenes the detector's first stage is fitted on; 0 = none)
 //       the judge-labelled pipeline (src/training/pipeline.cpp): writes the model folder,
 //       MANIFEST.md and report.md with the paper's evaluations.
 //
@@ -172,7 +173,7 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   bool quick = false, reuse = false;
   double focused = -1, max_corr = -1, max_shaf = -1;
   long features = -1, pool = -1, max_train = -1;
-  long seed = 1, train_scenes = -1, test_scenes = -1, bench_rounds = -1, threads = 0;
+  long seed = 1, train_scenes = -1, test_scenes = -1, bench_rounds = -1, threads = 0, prefilter_scenes = -1;
   for (ArgWalker w(args); !w.done(); w.next()) {
     auto value = [&w]() { return w.value(); };
     const std::string& a = w.flag();
@@ -186,6 +187,7 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
     else if (a == "--train-scenes") train_scenes = parseInt(a, value(), 2, 1000000);
     else if (a == "--test-scenes") test_scenes = parseInt(a, value(), 2, 1000000);
     else if (a == "--bench-rounds") bench_rounds = parseInt(a, value(), 0, 100000);
+    else if (a == "--prefilter-scenes") prefilter_scenes = parseInt(a, value(), 0, 100000);
     else if (a == "--threads") threads = parseInt(a, value(), 0, 256);
     else if (a == "--focused") focused = parseInt(a, value(), 0, 100) / 100.0;
     else if (a == "--max-correlation") max_corr = parseInt(a, value(), 1, 100) / 100.0;
@@ -212,6 +214,7 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   if (max_train > 0) p.train.max_train = static_cast<int>(max_train);
   if (focused >= 0) p.train_data.focused_fraction = p.test_data.focused_fraction = focused;
   if (bench_rounds >= 0) p.bench_rounds = static_cast<int>(bench_rounds);
+  if (prefilter_scenes >= 0) p.prefilter_scenes = static_cast<int>(prefilter_scenes);
   const PipelineReport r = runPipeline(p, out, work, command_line, std::cerr);
   std::cout << std::fixed << std::setprecision(4) << "test accuracy " << r.model.test.accuracy()
             << " (raw heights " << r.raw_heights.test.accuracy() << "), " << r.model.support_vectors

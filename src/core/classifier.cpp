@@ -227,6 +227,27 @@ SvmClassifier::SvmClassifier(const std::string& model_path, const std::string& r
   coef_.tail(dots_.padded() - m).setZero();
   neg_g_sv_sq_ = Eigen::ArrayXf::Zero(dots_.padded());
   neg_g_sv_sq_.head(m) = -static_cast<float>(gamma_) * sv_.rowwise().squaredNorm().array();
+  // svm-scale as one multiply-add per feature: scaled = raw * mul + add (mul = add = 0 for a
+  // constant feature, which svm-scale omits).
+  scale_mul_ = Eigen::RowVectorXd::Zero(expected_features);
+  scale_add_ = Eigen::RowVectorXd::Zero(expected_features);
+  for (int j = 0; j < expected_features; ++j) {
+    const double mn = scaler_.min()[static_cast<std::size_t>(j)], mx = scaler_.max()[static_cast<std::size_t>(j)];
+    if (mx == mn) continue;
+    scale_mul_[j] = (scaler_.upper() - scaler_.lower()) / (mx - mn);
+    scale_add_[j] = scaler_.lower() - mn * scale_mul_[j];
+  }
+  if (model_->param.kernel_type == LINEAR) {
+    // sum_i coef_i <s_i, scaled> = <w, raw * mul + add>: one weight vector on the raw features
+    // and a constant, whatever the number of SVs.
+    Eigen::VectorXd w = Eigen::VectorXd::Zero(expected_features);
+    for (int i = 0; i < m; ++i)
+      for (const svm_node* p = model_->SV[i]; p->index != -1; ++p)
+        w[p->index - 1] += model_->sv_coef[0][i] * p->value;
+    linear_w_ = w.cwiseProduct(scale_mul_.transpose());
+    linear_b_ = w.dot(scale_add_.transpose()) - rho_;
+    if (!linear_w_.allFinite() || !std::isfinite(linear_b_)) fail(model_path, "linear weights are not finite");
+  }
 }
 
 SvmClassifier::~SvmClassifier() {
@@ -237,6 +258,11 @@ void SvmClassifier::decide(const FeatureRows& raw, Eigen::VectorXd& out) const {
   if (raw.cols() != featureCount())
     throw std::invalid_argument("SvmClassifier: " + std::to_string(raw.cols()) +
                                 " features given, model has " + std::to_string(featureCount()));
+  if (linear_w_.size() > 0) {
+    out.noalias() = raw * linear_w_;
+    out = sign_ * (out.array() + linear_b_).matrix();
+    return;
+  }
   if (!rbf_) {
     FeatureMatrix x = raw;
     scaler_.apply(x);
@@ -248,8 +274,7 @@ void SvmClassifier::decide(const FeatureRows& raw, Eigen::VectorXd& out) const {
   thread_local std::vector<float> dots;
   if (xf.rows() < raw.rows() || xf.cols() != raw.cols()) xf.resize(raw.rows(), raw.cols());
   for (Eigen::Index i = 0; i < raw.rows(); ++i)
-    for (Eigen::Index j = 0; j < raw.cols(); ++j)
-      xf(i, j) = static_cast<float>(scaler_.scale(static_cast<int>(j), raw(i, j)));
+    xf.row(i) = (raw.row(i).array() * scale_mul_.array() + scale_add_.array()).cast<float>();
   // exp(-g |x - s|^2) with |x - s|^2 = |x|^2 + |s|^2 - 2 x.s. Windows go through in chunks so
   // that the chunk's dot products stay in cache.
   constexpr int kChunk = 128;
@@ -287,8 +312,40 @@ void SvmClassifier::decideWithLibsvm(const FeatureMatrix& scaled, Eigen::VectorX
   }
 }
 
+CascadeClassifier::CascadeClassifier(std::shared_ptr<const Classifier> first, std::shared_ptr<const Classifier> full)
+    : first_(std::move(first)), full_(std::move(full)) {
+  if (!first_ || !full_) throw std::invalid_argument("CascadeClassifier: null stage");
+  if (first_->featureCount() != full_->featureCount())
+    throw std::invalid_argument("CascadeClassifier: first stage has " + std::to_string(first_->featureCount()) +
+                                " features, the full classifier " + std::to_string(full_->featureCount()));
+}
+
+void CascadeClassifier::decide(const FeatureRows& raw, Eigen::VectorXd& out) const {
+  first_->decide(raw, out);
+  // Per-thread scratch, grown once: the rows that pass, and the full classifier's values.
+  thread_local std::vector<Eigen::Index> pass;
+  thread_local FeatureMatrix rows;
+  thread_local Eigen::VectorXd full;
+  pass.clear();
+  for (Eigen::Index i = 0; i < out.size(); ++i)
+    if (out[i] > 0.0) pass.push_back(i);
+  if (pass.empty()) return;
+  const Eigen::Index m = static_cast<Eigen::Index>(pass.size());
+  if (rows.rows() < m || rows.cols() != raw.cols()) rows.resize(std::max(m, rows.rows()), raw.cols());
+  for (Eigen::Index k = 0; k < m; ++k) rows.row(k) = raw.row(pass[static_cast<std::size_t>(k)]);
+  full_->decide(rows.topRows(m), full);
+  for (Eigen::Index k = 0; k < m; ++k) out[pass[static_cast<std::size_t>(k)]] = full[k];
+}
+
 ModelFiles ModelFiles::inFolder(const std::string& dir) {
-  return {dir + "/features.txt", dir + "/range.txt", dir + "/model.svm"};
+  return {dir + "/features.txt", dir + "/range.txt", dir + "/model.svm", dir + "/prefilter.svm"};
+}
+
+std::shared_ptr<const Classifier> loadClassifier(const ModelFiles& files, int expected_features, bool use_prefilter) {
+  std::shared_ptr<const Classifier> svm = std::make_shared<SvmClassifier>(files.model, files.range, expected_features);
+  if (!use_prefilter || !std::ifstream(files.prefilter).good()) return svm;
+  return std::make_shared<CascadeClassifier>(
+      std::make_shared<SvmClassifier>(files.prefilter, files.range, expected_features), svm);
 }
 
 }  // namespace haf_grasp

@@ -97,8 +97,8 @@ GraspDetector::GraspDetector(FeatureSet features, std::shared_ptr<const Classifi
 GraspDetector GraspDetector::fromModelDir(const std::string& model_dir, DetectorParameters params) {
   const ModelFiles files = ModelFiles::inFolder(model_dir);
   FeatureSet features = FeatureSet::load(files.features);
-  auto svm = std::make_shared<SvmClassifier>(files.model, files.range, features.size());
-  return GraspDetector(std::move(features), std::move(svm), std::move(params));
+  auto classifier = loadClassifier(files, features.size(), params.use_prefilter);
+  return GraspDetector(std::move(features), std::move(classifier), std::move(params));
 }
 
 std::vector<Hypothesis> GraspDetector::hypotheses() const {

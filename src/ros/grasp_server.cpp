@@ -103,18 +103,19 @@ struct GraspServer::Outcome {
   std_msgs::Header header;               // frame of the result
 };
 
-std::shared_ptr<const GraspServer::Model> GraspServer::loadModel(const std::string& dir) {
+std::shared_ptr<const GraspServer::Model> GraspServer::loadModel(const std::string& dir, bool use_prefilter) {
   const ModelFiles files = ModelFiles::inFolder(modelDirOrDefault(dir));
   auto m = std::make_shared<Model>();
   m->dir = dir;
+  m->use_prefilter = use_prefilter;
   m->features = FeatureSet::load(files.features);
-  m->classifier = std::make_shared<SvmClassifier>(files.model, files.range, m->features.size());
+  m->classifier = loadClassifier(files, m->features.size(), use_prefilter);
   return m;
 }
 
 GraspServer::GraspServer(ros::NodeHandle nh, ros::NodeHandle pnh)
     : nh_(nh), pnh_(pnh), params_(ServerParameters::read(pnh)), tf_listener_(tf_buffer_) {
-  model_ = loadModel(params_.model_dir);
+  model_ = loadModel(params_.model_dir, params_.use_prefilter);
   ROS_INFO_STREAM("grasp_server: model " << modelDirOrDefault(params_.model_dir) << " ("
                                          << model_->features.size() << " features), base_frame "
                                          << params_.base_frame);
@@ -386,7 +387,8 @@ bool GraspServer::reloadParameters(std_srvs::Trigger::Request&, std_srvs::Trigge
       std::lock_guard<std::mutex> lock(config_mutex_);
       model = model_;
     }
-    if (p.model_dir != model->dir) model = loadModel(p.model_dir);
+    if (p.model_dir != model->dir || p.use_prefilter != model->use_prefilter)
+      model = loadModel(p.model_dir, p.use_prefilter);
     if (p.cloud_topic != params_.cloud_topic)
       ROS_WARN("grasp_server: cloud_topic changes take effect after a restart");
     p.cloud_topic = params_.cloud_topic;

@@ -35,6 +35,7 @@ ServerParameters ServerParameters::read(const ros::NodeHandle& pnh) {
   optional(pnh, "min_center_height", p.min_center_height);
   optional(pnh, "max_opening_width", p.max_opening_width);
   optional(pnh, "threads", p.threads);
+  optional(pnh, "use_prefilter", p.use_prefilter);
   optional(pnh, "cloud_topic", p.cloud_topic);
   optional(pnh, "cloud_fit_table", p.cloud_fit_table);
   optional(pnh, "pcd_frame", p.pcd_frame);

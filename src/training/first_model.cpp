@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iomanip>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -260,6 +262,78 @@ TrainReport trainSvm(const FeatureMatrix& x_raw, const std::vector<int>& y,
   if (rc != 0) throw std::runtime_error(model_path + ": cannot write model");
   scaler.save(range_path);
   return report;
+}
+
+PrefilterReport trainPrefilter(const FeatureMatrix& x_raw, const Eigen::VectorXd& full_decision,
+                               const RangeScaler& scaler, const PrefilterParameters& p,
+                               const std::string& model_path) {
+  if (full_decision.size() != x_raw.rows())
+    throw std::invalid_argument("trainPrefilter: " + std::to_string(full_decision.size()) + " decisions for " +
+                                std::to_string(x_raw.rows()) + " rows");
+  if (!(p.keep_recall > 0.0 && p.keep_recall <= 1.0)) throw std::invalid_argument("trainPrefilter: keep_recall must be in (0, 1]");
+  if (!(p.clip > 0.0) || !(p.positive_weight > 0.0))
+    throw std::invalid_argument("trainPrefilter: clip and positive_weight must be > 0");
+  FeatureMatrix x = x_raw;
+  scaler.apply(x);
+  const Eigen::Index n = x.rows(), d = x.cols();
+  std::vector<Eigen::Index> idx(static_cast<std::size_t>(n));
+  std::iota(idx.begin(), idx.end(), 0);
+  std::mt19937_64 rng(p.seed);
+  std::shuffle(idx.begin(), idx.end(), rng);
+  const std::size_t half = idx.size() / 2;
+  // Normal equations of the weighted fit [x 1] c ~ clip(full): (A^T W A) c = A^T W t.
+  Eigen::MatrixXd ata = Eigen::MatrixXd::Zero(d + 1, d + 1);
+  Eigen::VectorXd atb = Eigen::VectorXd::Zero(d + 1), a(d + 1);
+  int classes[2] = {0, 0};
+  for (std::size_t k = 0; k < half; ++k) {
+    const Eigen::Index i = idx[k];
+    const bool pos = full_decision[i] > 0.0;
+    ++classes[pos];
+    const double w = pos ? p.positive_weight : 1.0;
+    a.head(d) = x.row(i).transpose();
+    a[d] = 1.0;
+    ata.selfadjointView<Eigen::Lower>().rankUpdate(a, w);
+    atb += w * std::clamp(full_decision[i], -p.clip, p.clip) * a;
+  }
+  if (classes[0] == 0 || classes[1] == 0)
+    throw std::runtime_error("prefilter: the full model calls " + std::string(classes[1] == 0 ? "no" : "every") +
+                             " training window graspable; nothing to learn");
+  ata = ata.selfadjointView<Eigen::Lower>();
+  ata.diagonal().head(d).array() += 1e-6 * static_cast<double>(half);  // constant features: tiny ridge
+  const Eigen::VectorXd c = ata.ldlt().solve(atb);
+  if (!c.allFinite()) throw std::runtime_error("prefilter: the least-squares fit is not finite");
+  std::vector<double> score(idx.size() - half), positives;
+  for (std::size_t k = half; k < idx.size(); ++k) {
+    const Eigen::Index i = idx[k];
+    score[k - half] = x.row(i).dot(c.head(d)) + c[d];
+    if (full_decision[i] > 0.0) positives.push_back(score[k - half]);
+  }
+  if (positives.empty()) throw std::runtime_error("prefilter: no graspable calibration window");
+  std::sort(positives.begin(), positives.end());
+  const std::size_t k = std::min(positives.size() - 1, static_cast<std::size_t>(std::floor(
+                                                           (1.0 - p.keep_recall) * static_cast<double>(positives.size()))));
+  PrefilterReport rep;
+  rep.threshold = positives[k] - 1e-6;  // positives[k] and above pass
+  rep.train_rows = static_cast<int>(half);
+  rep.calibration_windows = static_cast<int>(score.size());
+  rep.calibration_positives = static_cast<int>(positives.size());
+  int passed = 0, rejected = 0;
+  for (std::size_t m = 0; m < score.size(); ++m) {
+    const bool pass = score[m] - rep.threshold > 0.0;
+    rejected += !pass;
+    passed += pass && full_decision[idx[half + m]] > 0.0;
+  }
+  rep.recall = passed / static_cast<double>(positives.size());
+  rep.rejected = rejected / std::max(1.0, static_cast<double>(score.size()));
+  // libsvm linear model: decision = <sv, x> - rho with sv = weights, rho = threshold - bias.
+  std::ofstream out(model_path);
+  out << std::setprecision(17) << "svm_type c_svc\nkernel_type linear\nnr_class 2\ntotal_sv 1\nrho "
+      << rep.threshold - c[d] << "\nlabel 1 -1\nnr_sv 1 0\nSV\n1";
+  for (Eigen::Index j = 0; j < d; ++j)
+    if (c[j] != 0.0) out << " " << j + 1 << ":" << c[j];
+  out << "\n";
+  if (!out.flush()) throw std::runtime_error(model_path + ": cannot write model");
+  return rep;
 }
 
 std::vector<double> fScores(const Dataset& data, const FeatureSet& features, int threads) {

@@ -46,36 +46,68 @@ double maxHeight(const GridMatrix& h, int row0, int col0, int r0, int r1, int c0
   return m;
 }
 
-JudgedDataset oneScene(const sim::ObjectSet& objects, sim::SceneType type, std::uint64_t scene_seed,
-                       const JudgedDatasetParameters& p, const sim::GraspJudge& judge,
-                       const sim::DepthSensor& sensor, sim::Rng& rng) {
-  JudgedDataset out;
-  out.data.window = p.grid.window;
-  sim::SceneParameters sp;
-  sp.type = type;
-  sp.num_objects = type == sim::SceneType::kSingle ? 1 : rng.uniformInt(p.min_objects, p.max_objects);
-  sim::Scene scene;
-  try {
-    scene = sim::generateScene(objects, sp, scene_seed);
-  } catch (const sim::SimError&) {
-    out.scenes_failed = 1;
-    return out;
-  }
-  out.scenes_ok = 1;
-  // The paper's two Kinects: views 0 and 1 (robot-head poses on either side), fused.
+// The fused cloud of the default views 0 and 1 (the paper's two Kinects on either side of the
+// table) in the world (table) frame, cropped to the search square; zmax = highest point.
+std::vector<Eigen::Vector3f> fusedCloud(const sim::Scene& scene, std::uint64_t scene_seed, int views, double search_half,
+                                        const sim::DepthSensor& sensor, double& zmax) {
   std::vector<Eigen::Vector3f> pts;
-  double zmax = 0.0;
-  for (int v = 0; v < p.views; ++v) {
+  zmax = 0.0;
+  for (int v = 0; v < views; ++v) {
     const Eigen::Isometry3d world_T_camera = sim::defaultCameraPose(v);
     const sim::DepthImage image = sensor.render(scene, world_T_camera, mix(scene_seed, 17 + static_cast<std::uint64_t>(v)));
     for (const auto& c : sensor.toCloud(image)) {
       if (!c.allFinite()) continue;
       const Eigen::Vector3f w = (world_T_camera * c.cast<double>()).cast<float>();
-      if (std::abs(w.x()) > p.search_half || std::abs(w.y()) > p.search_half) continue;
+      if (std::abs(w.x()) > search_half || std::abs(w.y()) > search_half) continue;
       pts.push_back(w);
       zmax = std::max(zmax, static_cast<double>(w.z()));
     }
   }
+  return pts;
+}
+
+// Scene s of a dataset: its seed, type, object set and the generator state after drawing them.
+struct SceneDraw {
+  std::uint64_t seed;
+  sim::SceneType type;
+  bool use_meshes;
+  sim::Rng rng;
+};
+SceneDraw drawScene(std::uint64_t seed, int s, const JudgedDatasetParameters& p, bool have_meshes) {
+  const std::uint64_t scene_seed = mix(seed, static_cast<std::uint64_t>(s));
+  sim::Rng rng(mix(scene_seed, 3));
+  const sim::SceneType type = pickType(p.mix, rng);
+  const bool use_meshes = have_meshes && rng.uniform() < p.mesh_fraction;
+  return {scene_seed, type, use_meshes, rng};
+}
+
+// Generates the scene (false if it cannot be generated, e.g. does not settle).
+bool makeScene(const sim::ObjectSet& objects, sim::SceneType type, std::uint64_t scene_seed,
+               const JudgedDatasetParameters& p, sim::Rng& rng, sim::Scene& scene) {
+  sim::SceneParameters sp;
+  sp.type = type;
+  sp.num_objects = type == sim::SceneType::kSingle ? 1 : rng.uniformInt(p.min_objects, p.max_objects);
+  try {
+    scene = sim::generateScene(objects, sp, scene_seed);
+  } catch (const sim::SimError&) {
+    return false;
+  }
+  return true;
+}
+
+JudgedDataset oneScene(const sim::ObjectSet& objects, sim::SceneType type, std::uint64_t scene_seed,
+                       const JudgedDatasetParameters& p, const sim::GraspJudge& judge,
+                       const sim::DepthSensor& sensor, sim::Rng& rng) {
+  JudgedDataset out;
+  out.data.window = p.grid.window;
+  sim::Scene scene;
+  if (!makeScene(objects, type, scene_seed, p, rng, scene)) {
+    out.scenes_failed = 1;
+    return out;
+  }
+  out.scenes_ok = 1;
+  double zmax = 0.0;
+  const std::vector<Eigen::Vector3f> pts = fusedCloud(scene, scene_seed, p.views, p.search_half, sensor, zmax);
   if (pts.empty()) return out;
   SearchArea area;
   area.size = Eigen::Vector2d::Constant(2.0 * p.search_half);
@@ -176,12 +208,9 @@ JudgedDataset generateJudgedDataset(const sim::ObjectSet& procedural, const sim:
   std::mutex progress_mutex;
   auto worker = [&]() {
     for (int s = next++; s < p.scenes; s = next++) {
-      const std::uint64_t scene_seed = mix(seed, static_cast<std::uint64_t>(s));
-      sim::Rng rng(mix(scene_seed, 3));
-      const sim::SceneType type = pickType(p.mix, rng);
-      const bool use_meshes = have_meshes && rng.uniform() < p.mesh_fraction;
+      SceneDraw sd = drawScene(seed, s, p, have_meshes);
       per_scene[static_cast<std::size_t>(s)] =
-          oneScene(use_meshes ? *meshes : procedural, type, scene_seed, p, judge, sensor, rng);
+          oneScene(sd.use_meshes ? *meshes : procedural, sd.type, sd.seed, p, judge, sensor, sd.rng);
       const int d = ++done;
       if (progress) {
         std::lock_guard<std::mutex> lock(progress_mutex);
@@ -197,6 +226,30 @@ JudgedDataset generateJudgedDataset(const sim::ObjectSet& procedural, const sim:
   all.data.window = p.grid.window;
   for (const auto& d : per_scene) all.append(d);
   return all;
+}
+
+std::vector<std::vector<Eigen::Vector3f>> sceneClouds(const sim::ObjectSet& procedural, const sim::ObjectSet* meshes,
+                                                      const JudgedDatasetParameters& p, std::uint64_t seed,
+                                                      int first, int count) {
+  if (first < 0 || count < 0) throw std::invalid_argument("sceneClouds: first and count must be >= 0");
+  const bool have_meshes = meshes && !meshes->models.empty();
+  const sim::DepthSensor sensor;
+  std::vector<std::vector<Eigen::Vector3f>> clouds(static_cast<std::size_t>(count));
+  std::atomic<int> next{0};
+  auto worker = [&]() {
+    for (int k = next++; k < count; k = next++) {
+      SceneDraw sd = drawScene(seed, first + k, p, have_meshes);
+      sim::Scene scene;
+      if (!makeScene(sd.use_meshes ? *meshes : procedural, sd.type, sd.seed, p, sd.rng, scene)) continue;
+      double zmax = 0.0;
+      clouds[static_cast<std::size_t>(k)] = fusedCloud(scene, sd.seed, p.views, p.search_half, sensor, zmax);
+    }
+  };
+  const int threads = p.threads > 0 ? p.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  return clouds;
 }
 
 JudgedDataset balanced(const JudgedDataset& in, std::uint64_t seed, bool consistent_only) {

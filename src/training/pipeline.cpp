@@ -1,6 +1,7 @@
 #include "haf_grasp/training/pipeline.hpp"
 
 #include "haf_grasp/core/classifier.hpp"
+#include "haf_grasp/core/grasp_detector.hpp"
 #include "haf_grasp/io/rgb_image.hpp"
 #include "haf_grasp/sim/benchmark.hpp"
 #include "haf_grasp/sim/error.hpp"
@@ -303,8 +304,51 @@ PipelineParameters PipelineParameters::quick() {
   p.train.max_train = 2000;
   p.eval_max_train = 1200;
   p.bench_rounds = 2;
+  p.prefilter_scenes = 6;
+  p.prefilter_hypotheses = 6;
   return p;
 }
+
+namespace {
+
+// The detector's first stage: every `full`-search window of a few training scenes (a seeded
+// share of them) through the shipped model, then a linear fit to its decisions (trainPrefilter).
+PrefilterReport fitPrefilter(const PipelineParameters& p, const sim::ObjectSet& procedural, const sim::ObjectSet& meshes,
+                             const FeatureSet& features, const std::string& out_dir, int& scenes_used) {
+  const ModelFiles files = ModelFiles::inFolder(out_dir);
+  auto full = std::make_shared<SvmClassifier>(files.model, files.range, features.size());
+  const GraspDetector detector(features, full, DetectorParameters::full());
+  const std::vector<Hypothesis> all = detector.hypotheses();
+  sim::Rng rng(p.seed * 0x2545F4914F6CDD1Dull + 77);
+  const int d = features.size(), half = features.window() / 2;
+  std::vector<double> values, decisions, row(static_cast<std::size_t>(d));
+  scenes_used = 0;
+  for (const auto& points : sceneClouds(procedural, &meshes, p.train_data, p.seed, 0, p.prefilter_scenes)) {
+    if (points.empty()) continue;
+    ++scenes_used;
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    for (const Eigen::Vector3f& q : points) cloud.push_back(pcl::PointXYZ(q.x(), q.y(), q.z()));
+    std::vector<Hypothesis> hyps = all;
+    for (std::size_t i = hyps.size(); i > 1; --i)
+      std::swap(hyps[i - 1], hyps[static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(i) - 1))]);
+    hyps.resize(std::min(hyps.size(), static_cast<std::size_t>(std::max(0, p.prefilter_hypotheses))));
+    for (const Hypothesis& h : hyps) {
+      const HypothesisGrids g = detector.evaluate(cloud, h);
+      for (const Window& w : g.grid.windows) {
+        if (rng.uniform() >= p.prefilter_window_share) continue;
+        features.evaluate(g.grid.accumulated, w.row0, w.col0, row.data());
+        values.insert(values.end(), row.begin(), row.end());
+        decisions.push_back(g.decision(w.row0 + half, w.col0 + half));
+      }
+    }
+  }
+  const Eigen::Index n = static_cast<Eigen::Index>(decisions.size());
+  const FeatureMatrix x = Eigen::Map<const FeatureMatrix>(values.data(), n, d);
+  return trainPrefilter(x, Eigen::Map<const Eigen::VectorXd>(decisions.data(), n), full->scaler(), p.prefilter,
+                        files.prefilter);
+}
+
+}  // namespace
 
 PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out_dir, const std::string& work_dir,
                            const std::string& command_line, std::ostream& log) {
@@ -314,6 +358,7 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
   if (p.features < 1) throw std::runtime_error("features must be >= 1");
   std::filesystem::create_directories(out_dir);
   std::filesystem::create_directories(work_dir);
+  std::filesystem::remove(ModelFiles::inFolder(out_dir).prefilter);  // a stale first stage must not be used
   PipelineReport rep;
 
   // 1. Examples: procedural objects plus (optionally) a mesh folder split by object.
@@ -402,6 +447,11 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
   const FeatureSet selected = subset(cand, best, window);
   rep.model = trainAndTest("HAF+SHAF (shipped)", train, test.data, selected, p.train, out_dir, source, &test_all.data);
   const double gamma_factor = rep.model.gamma * selected.size();
+  if (p.prefilter_scenes > 0) {
+    log << "haf_train: the detector's first stage (prefilter.svm) on " << p.prefilter_scenes << " training scenes\n"
+        << std::flush;
+    rep.prefilter = fitPrefilter(p, procedural, mesh_train, selected, out_dir, rep.prefilter_scenes);
+  }
 
   // Evaluations. Table 2: raw heights.
   log << "haf_train: raw-heights SVM (Table 2)\n" << std::flush;
@@ -555,7 +605,14 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
      << "| support vectors | " << rep.model.support_vectors << " |\n"
      << "| test accuracy / precision / recall / F1 | " << pct(rep.model.test.accuracy()) << " / "
      << pct(rep.model.test.precision()) << " / " << pct(rep.model.test.recall()) << " / " << pct(rep.model.test.f1())
-     << " |\n\n";
+     << " |\n";
+  if (rep.prefilter.calibration_windows > 0)
+    md << "| detector's first stage (prefilter.svm) | linear in the same features, fitted to this model's decisions on "
+       << rep.prefilter.train_rows << " windows of the `full` search on " << rep.prefilter_scenes
+       << " training scenes; on " << rep.prefilter.calibration_windows << " other windows it passes "
+       << pct(rep.prefilter.recall) << " of the " << rep.prefilter.calibration_positives << " graspable ones and rejects "
+       << pct(rep.prefilter.rejected) << " of all |\n";
+  md << "\n";
   md << "Test accuracy by scene type:";
   for (int t = 0; t < 5; ++t) {
     int n = 0, ok = 0;
@@ -671,6 +728,13 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
       << "| candidate features / selected (SHAF) | " << rep.candidates << " / " << selected.size() << " (" << n_shaf << ") |\n"
       << "| SVM | C-SVC RBF, C = " << rep.model.c << ", gamma = " << rep.model.gamma << " |\n"
       << "| support vectors | " << rep.model.support_vectors << " |\n"
+      << "| first stage (prefilter.svm) | "
+      << (rep.prefilter.calibration_windows > 0
+              ? "linear; passes " + pct(rep.prefilter.recall) + " of " + std::to_string(rep.prefilter.calibration_positives) +
+                    " graspable calibration windows, rejects " + pct(rep.prefilter.rejected) + " of " +
+                    std::to_string(rep.prefilter.calibration_windows)
+              : std::string("none"))
+      << " |\n"
       << "| test accuracy / precision / recall / F1 | " << pct(rep.model.test.accuracy()) << " / "
       << pct(rep.model.test.precision()) << " / " << pct(rep.model.test.recall()) << " / " << pct(rep.model.test.f1()) << " |\n"
       << "| raw-heights SVM test accuracy | " << pct(rep.raw_heights.test.accuracy()) << " |\n"

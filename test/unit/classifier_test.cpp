@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <random>
 #include <sstream>
 
@@ -211,4 +212,76 @@ TEST(SvmClassifier, RefusesCorruptOrMismatchedFiles) {
             sm.range + ": lists 6 features but the feature file has 8 (mismatched model)");
   EXPECT_EQ(loadError(tempDir() + "/missing.svm", sm.range, sm.d),
             tempDir() + "/missing.svm: cannot open SVM model");
+}
+
+TEST(SvmClassifier, LinearModelCollapsesToOneWeightVector) {
+  // Range: every feature in [0, 2] -> [-1, 1], i.e. scaled = raw - 1.
+  const std::string range = writeFile("lin_range.txt", "x\n-1 1\n1 0 2\n2 0 2\n3 0 2\n");
+  // w = 0.5 (1, 2, 0) - 0.25 (2, 0, 4) = (0, 1, -1); decision = w . scaled - rho, rho = 0.5.
+  const std::string model = writeFile("lin.svm",
+                                      "svm_type c_svc\nkernel_type linear\nnr_class 2\ntotal_sv 2\nrho 0.5\n"
+                                      "label 1 -1\nnr_sv 1 1\nSV\n0.5 1:1 2:2\n-0.25 1:2 3:4\n");
+  SvmClassifier c(model, range, 3);
+  FeatureMatrix raw(3, 3);
+  raw << 1, 2, 0,   // scaled (0, 1, -1): 1 + 1 - 0.5 = 1.5
+      2, 0, 2,      // scaled (1, -1, 1): -1 - 1 - 0.5 = -2.5
+      1, 1, 1;      // scaled (0, 0, 0): -0.5
+  Eigen::VectorXd out, ref;
+  c.decide(raw, out);
+  ASSERT_EQ(out.size(), 3);
+  EXPECT_NEAR(out[0], 1.5, 1e-12);
+  EXPECT_NEAR(out[1], -2.5, 1e-12);
+  EXPECT_NEAR(out[2], -0.5, 1e-12);
+  FeatureMatrix scaled = raw;
+  c.scaler().apply(scaled);
+  c.decideWithLibsvm(scaled, ref);
+  EXPECT_LT((out - ref).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+namespace {
+// A stage with a known decision rule that records how many rows it was asked about.
+class RuleStage : public Classifier {
+ public:
+  RuleStage(int d, int column, double offset) : d_(d), column_(column), offset_(offset) {}
+  int featureCount() const override { return d_; }
+  void decide(const FeatureRows& raw, Eigen::VectorXd& out) const override {
+    rows_seen += raw.rows();
+    out = raw.col(column_).array() + offset_;
+  }
+  mutable long rows_seen = 0;
+
+ private:
+  int d_, column_;
+  double offset_;
+};
+}  // namespace
+
+TEST(CascadeClassifier, RejectedRowsKeepTheFirstStageValueAndNeverReachTheFullModel) {
+  auto first = std::make_shared<RuleStage>(2, 0, 0.0);   // pass iff column 0 > 0
+  auto full = std::make_shared<RuleStage>(2, 1, 10.0);   // column 1 + 10
+  const CascadeClassifier cascade(first, full);
+  FeatureMatrix x(5, 2);
+  x << -1, 1,   // rejected: -1
+      2, 3,     // passes: 13
+      0, 5,     // 0 is not > 0: rejected, 0
+      0.5, -20, // passes: full says -10
+      -3, 7;    // rejected: -3
+  Eigen::VectorXd out;
+  cascade.decide(x, out);
+  ASSERT_EQ(out.size(), 5);
+  EXPECT_DOUBLE_EQ(out[0], -1);
+  EXPECT_DOUBLE_EQ(out[1], 13);
+  EXPECT_DOUBLE_EQ(out[2], 0);
+  EXPECT_DOUBLE_EQ(out[3], -10);
+  EXPECT_DOUBLE_EQ(out[4], -3);
+  EXPECT_EQ(first->rows_seen, 5);
+  EXPECT_EQ(full->rows_seen, 2);
+  // Nothing passes: the full model is not called at all.
+  FeatureMatrix none(2, 2);
+  none << -1, 0, -2, 0;
+  cascade.decide(none, out);
+  EXPECT_EQ(full->rows_seen, 2);
+  EXPECT_DOUBLE_EQ(out[1], -2);
+  EXPECT_THROW(CascadeClassifier(std::make_shared<RuleStage>(3, 0, 0.0), full), std::invalid_argument);
+  EXPECT_THROW(CascadeClassifier(nullptr, full), std::invalid_argument);
 }

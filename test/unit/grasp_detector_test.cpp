@@ -231,3 +231,44 @@ TEST(GraspDetector, RealCloudsTopGraspIsOnAnObject) {
     EXPECT_NEAR(g.center.z(), highest, 0.015);  // on the observed top surface
   }
 }
+
+// The shipped model folder has a first stage (prefilter.svm). On the real Kinect clouds it must
+// reject a large share of the windows, keep (almost) every window the full model calls
+// graspable with the full model's own value, and leave the returned grasps unchanged.
+TEST(GraspDetector, PrefilterRejectsWindowsButKeepsTheGraspsOnTheRealClouds) {
+  if (!std::filesystem::exists(kRealClouds)) GTEST_SKIP() << "no " << kRealClouds;
+  ASSERT_TRUE(std::filesystem::exists(kModelDir + "/prefilter.svm"));
+  DetectorParameters with = DetectorParameters::top(), without = with;
+  without.use_prefilter = false;
+  const GraspDetector cascade = detector(with), plain = detector(without);
+  long windows = 0, rejected = 0, positives = 0, lost = 0;
+  for (const char* name : {"pcd1", "pcd2", "pcd3", "plastic_mug2", "table1_kinect", "table2_kinect"}) {
+    SCOPED_TRACE(name);
+    const auto cloud = loadCloud(kRealClouds + "/" + name + ".pcd");
+    for (const Hypothesis& h : plain.hypotheses()) {
+      const HypothesisGrids a = cascade.evaluate(cloud, h), b = plain.evaluate(cloud, h);
+      ASSERT_EQ(a.decision.rows(), b.decision.rows());
+      for (Eigen::Index i = 0; i < a.decision.size(); ++i) {
+        const float full = b.decision.data()[i], got = a.decision.data()[i];
+        if (std::isnan(full)) continue;
+        ++windows;
+        if (std::abs(got - full) > 1e-4f * (1.0f + std::abs(full))) ++rejected;
+        if (full > 0.0f) {
+          ++positives;
+          if (got > 0.0f) EXPECT_NEAR(got, full, 1e-4f * (1.0f + std::abs(full)));  // same rows, other batch
+          else ++lost;
+        } else {
+          EXPECT_LE(got, 0.0f);
+        }
+      }
+    }
+    const DetectionResult ra = cascade.detect(cloud), rb = plain.detect(cloud);
+    ASSERT_FALSE(rb.grasps.empty());
+    ASSERT_FALSE(ra.grasps.empty());
+    EXPECT_LT((ra.grasps.front().center - rb.grasps.front().center).norm(), 1e-6);
+    EXPECT_LT(rollDistance(ra.grasps.front().roll, rb.grasps.front().roll), 1e-9);
+    EXPECT_NEAR(ra.grasps.front().score, rb.grasps.front().score, 1e-6);
+  }
+  EXPECT_GT(rejected, windows * 3 / 10) << rejected << " of " << windows;
+  EXPECT_LE(lost, positives / 200) << lost << " of " << positives << " graspable windows lost";
+}

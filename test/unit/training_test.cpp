@@ -249,7 +249,14 @@ TEST(Pipeline, QuickProfileBeatsChanceAndShipsALoadableModel) {
   // Balanced test split: chance is 50 %.
   EXPECT_GT(r.model.test.accuracy(), 0.65) << log.str();
   EXPECT_EQ(static_cast<int>(r.by_feature_count.size()), static_cast<int>(p.feature_counts.size()));
-  for (const char* f : {"features.txt", "range.txt", "model.svm", "MANIFEST.md", "report.md",
+  // The detector's first stage: fitted on detection windows, calibrated to pass 99.9 % of the
+  // windows the model calls graspable, and rejecting some of the rest (the quick model calls
+  // a quarter of them graspable and is a weak target; the shipped one is checked on real
+  // clouds in grasp_detector_test).
+  EXPECT_GT(r.prefilter.calibration_positives, 20);
+  EXPECT_GE(r.prefilter.recall, p.prefilter.keep_recall);
+  EXPECT_GT(r.prefilter.rejected, 0.05);
+  for (const char* f : {"features.txt", "range.txt", "model.svm", "prefilter.svm", "MANIFEST.md", "report.md",
                         "report_top20_features.png", "report_accuracy_vs_features.png", "report_bench_gsr.png"})
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
   EXPECT_NE(readAll(out + "/MANIFEST.md").find("support vectors | " + std::to_string(r.model.support_vectors)),
@@ -311,4 +318,68 @@ TEST(ModelFolder, CorruptOrMismatchedFilesAreRefusedNamingTheFile) {
     const std::string e = error(dir);
     EXPECT_NE(e.find("mismatched model"), std::string::npos) << e;
   }
+  {  // The first stage truncated: refused, unless the prefilter is switched off.
+    const std::string dir = copyModel("truncated_prefilter");
+    const std::string text = readAll(src + "/prefilter.svm");
+    std::ofstream(dir + "/prefilter.svm") << text.substr(0, text.find("SV\n"));
+    const std::string e = error(dir);
+    EXPECT_NE(e.find(dir + "/prefilter.svm"), std::string::npos) << e;
+    DetectorParameters off = DetectorParameters::top();
+    off.use_prefilter = false;
+    EXPECT_NO_THROW(GraspDetector::fromModelDir(dir, off));
+  }
+  {  // A first stage for another feature count (3 weights for a 100-feature model).
+    const std::string dir = copyModel("other_prefilter");
+    std::ofstream(dir + "/prefilter.svm") << "svm_type c_svc\nkernel_type linear\nnr_class 2\ntotal_sv 1\nrho 0\n"
+                                             "label 1 -1\nnr_sv 1 0\nSV\n1 1:0.5 2:0.5 300:1\n";
+    const std::string e = error(dir);
+    EXPECT_NE(e.find(dir + "/prefilter.svm"), std::string::npos) << e;
+  }
+}
+
+TEST(TrainPrefilter, RecoversALinearDecisionAndPassesEveryPositive) {
+  // Full "model": d(x) = x0 + 0.5 x1 - 0.2 on features in [-1, 1] (identity scaling). The fit
+  // is exact up to a 1e-6 ridge (no clipping with clip = 10), so the stage's score is d; the threshold is
+  // the smallest positive calibration value, and every window with d above it passes.
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int n = 4000;
+  FeatureMatrix x(n, 2);
+  Eigen::VectorXd d(n);
+  for (int i = 0; i < n; ++i) {
+    x(i, 0) = u(rng);
+    x(i, 1) = u(rng);
+    d[i] = x(i, 0) + 0.5 * x(i, 1) - 0.2;
+  }
+  const RangeScaler identity(-1, 1, {-1, -1}, {1, 1});
+  const std::string dir = test::scratchDir("haf_prefilter");
+  identity.save(dir + "/range.txt");
+  PrefilterParameters pp;
+  pp.clip = 10.0;
+  pp.keep_recall = 1.0;
+  const PrefilterReport rep = trainPrefilter(x, d, identity, pp, dir + "/prefilter.svm");
+  EXPECT_EQ(rep.train_rows, n / 2);
+  EXPECT_EQ(rep.calibration_windows, n / 2);
+  EXPECT_DOUBLE_EQ(rep.recall, 1.0);
+  EXPECT_GT(rep.threshold, -1e-5);
+  EXPECT_LT(rep.threshold, 0.01);  // 2 000 windows: the smallest positive d is close to 0
+  // P(d <= 0) = P(x0 <= 0.2 - 0.5 x1) = E[(1.2 - 0.5 x1) / 2] = 0.6 for uniform x0, x1 in [-1, 1].
+  EXPECT_NEAR(rep.rejected, 0.6, 0.03);
+  const SvmClassifier stage(dir + "/prefilter.svm", dir + "/range.txt", 2);
+  FeatureMatrix probe(3, 2);
+  probe << 0.5, 0.0, -0.5, 0.2, 0.9, -0.9;
+  Eigen::VectorXd out;
+  stage.decide(probe, out);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(out[i], probe(i, 0) + 0.5 * probe(i, 1) - 0.2 - rep.threshold, 1e-5) << i;  // tiny ridge
+  // keep_recall 0.99: the threshold moves up past 1 % of the graspable calibration windows.
+  pp.keep_recall = 0.99;
+  const PrefilterReport looser = trainPrefilter(x, d, identity, pp, dir + "/looser.svm");
+  EXPECT_GE(looser.recall, 0.99);
+  EXPECT_LT(looser.recall, 0.995);
+  EXPECT_GT(looser.threshold, rep.threshold);
+  EXPECT_GT(looser.rejected, rep.rejected);
+  // Nothing graspable: nothing to learn, said so.
+  EXPECT_THROW(trainPrefilter(x, Eigen::VectorXd::Constant(n, -1.0), identity, pp, dir + "/none.svm"),
+               std::runtime_error);
 }

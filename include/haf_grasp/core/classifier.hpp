@@ -62,8 +62,9 @@ class RangeScaler {
 /// libsvm two-class model, evaluated in-process. Loads the model once; RBF models are
 /// evaluated in batches: single-precision SIMD passes for all window/support-vector dot
 /// products, then a fused exp-and-sum per window (decision values equal svm_predict_values up to float
-/// rounding, |error| < 1e-4 * (1 + sum|coef|) in practice; see classifier_test). Other kernels
-/// go through libsvm row by row.
+/// rounding, |error| < 1e-4 * (1 + sum|coef|) in practice; see classifier_test). Linear models
+/// collapse to one weight vector (a dot product per row); other kernels go through libsvm row
+/// by row.
 class SvmClassifier : public Classifier {
  public:
   /// @param expected_features the feature-file size the model must match.
@@ -98,13 +99,41 @@ class SvmClassifier : public Classifier {
   MatrixXfRow sv_;          // support vectors, dense
   Eigen::ArrayXf coef_;        // their coefficients (padded with 0)
   Eigen::ArrayXf neg_g_sv_sq_;  // -gamma * |s|^2 (padded with 0)
+  Eigen::RowVectorXd scale_mul_, scale_add_;  // scaled = raw * mul + add (the range file)
+  Eigen::VectorXd linear_w_;    // linear kernel: (sum_i coef_i s_i) * mul (empty otherwise)
+  double linear_b_ = 0.0;       // and its constant: (sum_i coef_i s_i) . add - rho
   DotKernel dots_;          // all window . support-vector products
 };
 
-/// Loads the three files of a model folder: features.txt, range.txt, model.svm.
+/// Two-stage classifier for detection speed. A cheap first stage sees every row; rows it
+/// rejects (decision <= 0) keep its decision value and never reach the full classifier, the
+/// others get the full classifier's value. The grasp search uses positive decisions only
+/// (eq. 5 weights indicators and margins of graspable windows), so the search is unchanged
+/// wherever the first stage passes every window the full classifier calls graspable; the
+/// training pipeline calibrates it to pass 99.9 % of them (haf_train, prefilter.svm).
+class CascadeClassifier : public Classifier {
+ public:
+  /// @throw std::invalid_argument if a stage is null or their feature counts differ.
+  CascadeClassifier(std::shared_ptr<const Classifier> first, std::shared_ptr<const Classifier> full);
+  int featureCount() const override { return full_->featureCount(); }
+  void decide(const FeatureRows& raw, Eigen::VectorXd& out) const override;
+  const Classifier& first() const { return *first_; }
+  const Classifier& full() const { return *full_; }
+
+ private:
+  std::shared_ptr<const Classifier> first_, full_;
+};
+
+/// The files of a model folder: features.txt, range.txt, model.svm and the optional first
+/// stage prefilter.svm (a libsvm model on the same scaled features, threshold folded into rho).
 struct ModelFiles {
-  std::string features, range, model;
+  std::string features, range, model, prefilter;
   static ModelFiles inFolder(const std::string& dir);
 };
+
+/// The classifier of a model folder: the SVM, behind its first stage when the folder has a
+/// prefilter.svm and @p use_prefilter is set (CascadeClassifier).
+/// @throw std::runtime_error naming the file and the problem.
+std::shared_ptr<const Classifier> loadClassifier(const ModelFiles& files, int expected_features, bool use_prefilter = true);
 
 }  // namespace haf_grasp

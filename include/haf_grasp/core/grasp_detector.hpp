@@ -61,6 +61,9 @@ struct DetectorParameters {
   TableFitParameters table_fit;
   WeightingKernel::Parameters weighting;
   int threads = 0;                   ///< worker threads; 0 = hardware concurrency
+  /// fromModelDir: classify through the folder's prefilter.svm first when it has one
+  /// (CascadeClassifier); false = every window goes through the full model.
+  bool use_prefilter = true;
 
   /// `top` profile: 12 rolls, tilt 0, width 1.
   static DetectorParameters top();
@@ -112,7 +115,8 @@ class GraspDetector {
   GraspDetector(FeatureSet features, std::shared_ptr<const Classifier> classifier,
                 DetectorParameters params);
 
-  /// Loads features.txt, range.txt and model.svm from `model_dir`.
+  /// Loads features.txt, range.txt and model.svm from `model_dir`, and prefilter.svm as the
+  /// first stage of a CascadeClassifier when it exists and params.use_prefilter is set.
   /// @throw std::runtime_error naming the file and problem.
   static GraspDetector fromModelDir(const std::string& model_dir, DetectorParameters params);
 

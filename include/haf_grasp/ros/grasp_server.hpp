@@ -51,12 +51,13 @@ class GraspServer {
   using ActionServer = actionlib::SimpleActionServer<CalcGraspsAction>;
   struct Model {
     std::string dir;
+    bool use_prefilter = true;
     FeatureSet features;
     std::shared_ptr<const Classifier> classifier;
   };
   struct Outcome;
 
-  static std::shared_ptr<const Model> loadModel(const std::string& dir);
+  static std::shared_ptr<const Model> loadModel(const std::string& dir, bool use_prefilter);
   Outcome calculate(const CalcGraspsGoal& goal, const std::atomic<bool>* cancel,
                     const ProgressCallback& progress = {});
   CalcGraspsGoal defaultGoal(const ServerParameters& p) const;

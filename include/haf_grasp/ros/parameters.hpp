@@ -24,6 +24,7 @@ struct ServerParameters {
   double min_center_height = 0.02;     ///< [m] lower window centres are not classified
   double max_opening_width = 0.10;     ///< [m] fully open gripper (the model's)
   int threads = 0;                ///< detector threads; 0 = all cores
+  bool use_prefilter = true;      ///< classify through the model's prefilter.svm first (if it has one)
   std::string cloud_topic;        ///< "" = off; else clouds on it are processed (best grasp published)
   bool cloud_fit_table = false;   ///< topic / PCD input: estimate the table instead of using tf
   std::string pcd_frame;          ///< frame of clouds read from ~pcd_path ("" = base_frame)

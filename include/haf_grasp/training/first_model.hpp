@@ -73,6 +73,33 @@ TrainReport trainSvm(const FeatureMatrix& x, const std::vector<int>& y, const Tr
                      const std::string& model_path, const std::string& range_path,
                      const std::vector<int>& groups = {});
 
+struct PrefilterParameters {
+  double clip = 1.5;            ///< regression target: the full decision value clipped to [-clip, clip]
+  double positive_weight = 5.0; ///< weight of the rows the full model calls graspable
+  double keep_recall = 0.999;   ///< share of the full model's graspable calibration windows it must pass
+  std::uint64_t seed = 1;
+};
+
+struct PrefilterReport {
+  int train_rows = 0, calibration_windows = 0, calibration_positives = 0;
+  double threshold = 0;   ///< subtracted from the linear score (folded into rho)
+  double recall = 0;      ///< of the calibration windows the full model calls graspable, share passed
+  double rejected = 0;    ///< share of all calibration windows rejected
+};
+
+/// Trains the first stage of the detector's CascadeClassifier: a linear function of the scaled
+/// features (weighted least squares on the full model's clipped decision values @p full_decision
+/// for the rows @p x_raw, unscaled features of detection windows; scaled by @p scaler, the full
+/// model's range file, so both stages read the same range.txt). A seeded half of the rows fits
+/// it; the other half calibrates the threshold: the highest one that still passes keep_recall of
+/// the calibration windows with full decision > 0. Written to @p model_path as a libsvm
+/// linear-kernel model (one support vector = the weights, rho = threshold - bias), so that
+/// "decision > 0" means "pass" and SvmClassifier loads and validates it like any model.
+/// @throw std::runtime_error if a class is missing or the file cannot be written.
+PrefilterReport trainPrefilter(const FeatureMatrix& x_raw, const Eigen::VectorXd& full_decision,
+                               const RangeScaler& scaler, const PrefilterParameters& p,
+                               const std::string& model_path);
+
 struct Metrics {
   int tp = 0, fp = 0, tn = 0, fn = 0;
   double accuracy() const { return (tp + tn) / std::max(1.0, double(tp + fp + tn + fn)); }

@@ -65,6 +65,13 @@ JudgedDataset generateJudgedDataset(const sim::ObjectSet& procedural, const sim:
                                     const JudgedDatasetParameters& params, std::uint64_t seed,
                                     const std::function<void(int, int)>& progress = {});
 
+/// The fused clouds (table frame, cropped to the search square) of scenes [first, first + count)
+/// of generateJudgedDataset(procedural, meshes, params, seed): the same scenes, as the detector
+/// would see them, without judging. Scenes that cannot be generated give an empty cloud.
+std::vector<std::vector<Eigen::Vector3f>> sceneClouds(const sim::ObjectSet& procedural, const sim::ObjectSet* meshes,
+                                                      const JudgedDatasetParameters& params, std::uint64_t seed,
+                                                      int first, int count);
+
 /// Seeded class balance: keeps every example of the smaller class and as many of the larger;
 /// with @p consistent_only, examples whose shifted grasps ended differently are left out.
 JudgedDataset balanced(const JudgedDataset& in, std::uint64_t seed, bool consistent_only);

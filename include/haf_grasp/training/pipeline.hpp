@@ -41,6 +41,13 @@ struct PipelineParameters {
   std::vector<int> curve_sizes{100, 300, 1000};
   TrainParameters train;               ///< the shipped model (and the raw-heights baseline)
   int eval_max_train = 4000;           ///< training examples of the Table 3/4 and 5.2 SVMs
+  /// The detector's first stage (prefilter.svm, CascadeClassifier): fitted to the shipped
+  /// model's decisions on windows of this many training scenes (0 = no prefilter), at this many
+  /// random hypotheses of the `full` search each, keeping this share of their windows.
+  int prefilter_scenes = 40;
+  int prefilter_hypotheses = 8;
+  double prefilter_window_share = 0.5;
+  PrefilterParameters prefilter;
   int bench_rounds = 20;               ///< clutter-removal rounds per scene type; 0 = skip
   int bench_objects = 5;
   int threads = 0;
@@ -82,6 +89,8 @@ struct PipelineReport {
   int train_scenes = 0, test_scenes = 0, scenes_failed = 0;
   int candidates = 0;
   ModelScore model, raw_heights, haf_only;
+  PrefilterReport prefilter;      ///< the detector's first stage (calibration_windows 0: none)
+  int prefilter_scenes = 0;
   NeighbourAgreement neighbours;  ///< test windows against their nearest judged training window
   std::vector<CurvePoint> curve;  ///< Table 2 against training-set size
   std::vector<ModelScore> by_feature_count;
