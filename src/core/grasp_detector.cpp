@@ -212,55 +212,128 @@ HypothesisGrids GraspDetector::run(const Prepared& prep, const Hypothesis& h,
   out.decision.setConstant(rows + 1, cols + 1, std::numeric_limits<float>::quiet_NaN());
   IndicatorGrid indicator = IndicatorGrid::Zero(rows + 1, cols + 1);
   IndicatorGrid margin = IndicatorGrid::Zero(rows + 1, cols + 1);
+  // Per-thread buffers, grown once and reused by every hypothesis: the features of every
+  // window, and (cascade) the rows the full model has to see.
+  thread_local std::vector<double> buffer;
+  thread_local FeatureMatrix subset;
+  thread_local Eigen::VectorXd sub_dec;
+  const std::size_t d = static_cast<std::size_t>(features_.size());
+  if (buffer.size() < n * d) buffer.resize(n * d);
+  Eigen::Map<FeatureMatrix> x(buffer.data(), static_cast<Eigen::Index>(n), features_.size());
+  // Cascade: windows its first stage rejects are "unknown" (their value is the first stage's,
+  // <= 0) until the full model has seen them.
+  const auto* cascade = dynamic_cast<const CascadeClassifier*>(classifier_.get());
+  std::vector<unsigned char> known(n, 1);
+  std::vector<int> window_at;  // corner cell -> window index (cascade only)
+  Eigen::VectorXd dec;
+  auto setDecision = [&](std::size_t i, double value) {
+    const int r = grid.windows[i].row0 + half, c = grid.windows[i].col0 + half;
+    dec[static_cast<Eigen::Index>(i)] = value;
+    out.decision(r, c) = static_cast<float>(value);
+    indicator(r, c) = value > 0.0 ? 1.0f : 0.0f;
+    margin(r, c) = value > 0.0 ? static_cast<float>(value) : 0.0f;
+  };
+  // Runs the full model on the listed windows and records their values.
+  auto decideFull = [&](const std::vector<std::size_t>& list) {
+    if (list.empty()) return;
+    const Eigen::Index m = static_cast<Eigen::Index>(list.size());
+    if (subset.rows() < m || subset.cols() != x.cols()) subset.resize(std::max(m, subset.rows()), x.cols());
+    for (Eigen::Index k = 0; k < m; ++k) subset.row(k) = x.row(static_cast<Eigen::Index>(list[static_cast<std::size_t>(k)]));
+    cascade->full().decide(subset.topRows(m), sub_dec);
+    for (Eigen::Index k = 0; k < m; ++k) {
+      known[list[static_cast<std::size_t>(k)]] = 1;
+      setDecision(list[static_cast<std::size_t>(k)], sub_dec[k]);
+    }
+  };
   if (n > 0) {
-    // Per-thread feature buffer, grown once and reused by every hypothesis.
-    thread_local std::vector<double> buffer;
-    const std::size_t d = static_cast<std::size_t>(features_.size());
-    if (buffer.size() < n * d) buffer.resize(n * d);
-    Eigen::Map<FeatureMatrix> x(buffer.data(), static_cast<Eigen::Index>(n), features_.size());
     for (std::size_t i = 0; i < n; ++i)
       features_.evaluate(grid.accumulated, grid.windows[i].row0, grid.windows[i].col0,
                          buffer.data() + i * d);
     if (cpu_ms) (*cpu_ms)["features"] += msSince(t0);
     t0 = Clock::now();
-    Eigen::VectorXd dec;
-    classifier_->decide(x, dec);
-    for (std::size_t i = 0; i < n; ++i) {
-      const int r = grid.windows[i].row0 + half, c = grid.windows[i].col0 + half;
-      const float d = static_cast<float>(dec[static_cast<Eigen::Index>(i)]);
-      out.decision(r, c) = d;
-      if (d > 0.0f) {
-        indicator(r, c) = 1.0f;
-        margin(r, c) = d;
+    if (!cascade) {
+      classifier_->decide(x, dec);
+      for (std::size_t i = 0; i < n; ++i) setDecision(i, dec[static_cast<Eigen::Index>(i)]);
+    } else {
+      cascade->first().decide(x, dec);
+      window_at.assign(static_cast<std::size_t>(rows + 1) * (cols + 1), -1);
+      std::vector<std::size_t> pass;
+      for (std::size_t i = 0; i < n; ++i) {
+        window_at[static_cast<std::size_t>(grid.windows[i].row0 + half) * (cols + 1) + grid.windows[i].col0 + half] =
+            static_cast<int>(i);
+        setDecision(i, dec[static_cast<Eigen::Index>(i)]);
+        if (dec[static_cast<Eigen::Index>(i)] > 0.0) pass.push_back(i);
+        else known[i] = 0;
       }
+      decideFull(pass);
     }
     if (cpu_ms) (*cpu_ms)["classify"] += msSince(t0);
   }
 
-  // Weighting (eq. 5) and picks.
+  // Weighting (eq. 5) and picks. With a cascade, the windows the first stage rejected around
+  // each pick (its eq. 5 neighbourhood) then go through the full model too, and the picks are
+  // redone until none of them has an unknown neighbour: every returned grasp's eq. 5 value and
+  // margin are the full model's.
   t0 = Clock::now();
-  weightIndicators(indicator, kernel_, out.evaluation);
-  IndicatorGrid weighted_margin;
-  weightValues(indicator, margin, kernel_, weighted_margin);
   const float total = kernel_.total();
-  std::vector<unsigned char> mask(static_cast<std::size_t>(rows + 1) * (cols + 1), 1);
   const double rad_cells = params_.suppression_radius / params_.cell_size;
   const double sx = grid.scale_x;
+  struct Pick {
+    Cell cell;
+    float value = 0, weighted_margin = 0;
+  };
+  std::vector<Pick> picks;
+  std::vector<unsigned char> mask;
+  IndicatorGrid weighted_margin;
+  for (;;) {
+    weightIndicators(indicator, kernel_, out.evaluation);
+    weightValues(indicator, margin, kernel_, weighted_margin);
+    mask.assign(static_cast<std::size_t>(rows + 1) * (cols + 1), 1);
+    picks.clear();
+    for (int k = 0; k < params_.picks_per_hypothesis; ++k) {
+      const Cell best = pickBestCell(out.evaluation, &mask);
+      if (!best.valid()) break;
+      picks.push_back({best, out.evaluation(best.row, best.col), weighted_margin(best.row, best.col)});
+      const int rr = static_cast<int>(std::ceil(rad_cells));
+      const int rc = static_cast<int>(std::ceil(rad_cells * sx));
+      for (int dr = -rr; dr <= rr; ++dr)
+        for (int dc = -rc; dc <= rc; ++dc) {
+          const int r = best.row + dr, c = best.col + dc;
+          if (r < 0 || c < 0 || r > rows || c > cols) continue;
+          const double dx = dc / sx, dy = dr;
+          if (dx * dx + dy * dy <= rad_cells * rad_cells || (dr == 0 && dc == 0))
+            mask[static_cast<std::size_t>(r) * (cols + 1) + c] = 0;
+        }
+    }
+    if (!cascade) break;
+    std::vector<std::size_t> unknown;
+    const int kr = static_cast<int>(kernel_.weights.rows()) / 2, kc = static_cast<int>(kernel_.weights.cols()) / 2;
+    for (const Pick& pk : picks)
+      for (int dr = -kr; dr <= kr; ++dr)
+        for (int dc = -kc; dc <= kc; ++dc) {
+          const int r = pk.cell.row + dr, c = pk.cell.col + dc;
+          if (r < 0 || c < 0 || r > rows || c > cols) continue;
+          const int i = window_at[static_cast<std::size_t>(r) * (cols + 1) + c];
+          if (i < 0 || known[static_cast<std::size_t>(i)]) continue;
+          known[static_cast<std::size_t>(i)] = 1;  // listed once
+          unknown.push_back(static_cast<std::size_t>(i));
+        }
+    if (unknown.empty()) break;
+    decideFull(unknown);
+  }
   const Eigen::Matrix3d rot = grid.table_from_grasp.linear();
   const Eigen::Vector3d approach = rot * Eigen::Vector3d(0, 0, -1);
   const Eigen::Vector3d closing = rot * Eigen::Vector3d(1, 0, 0);
   const double opening = h.width_fraction * params_.max_opening_width;
-  for (int k = 0; k < params_.picks_per_hypothesis; ++k) {
-    const Cell best = pickBestCell(out.evaluation, &mask);
-    if (!best.valid()) break;
+  for (const Pick& pk : picks) {
     Grasp g;
     // Integer part: eq. 5. Fraction (tie-break among equal eq. 5 values, e.g. across rolls):
     // first the length of the run of maxima (the paper's robustness criterion), then the
     // weighted SVM margin; t/(1+t) keeps it in [0.5, 1).
-    const double m = weighted_margin(best.row, best.col) / total;
-    const double t = best.run + m / (1.0 + m);
-    g.score = out.evaluation(best.row, best.col) + t / (1.0 + t);
-    grid.cornerCenter(best.row, best.col, g.center);
+    const double m = pk.weighted_margin / total;
+    const double t = pk.cell.run + m / (1.0 + m);
+    g.score = pk.value + t / (1.0 + t);
+    grid.cornerCenter(pk.cell.row, pk.cell.col, g.center);
     g.approach = approach;
     g.closing = closing;
     g.roll = h.roll;
@@ -269,16 +342,6 @@ HypothesisGrids GraspDetector::run(const Prepared& prep, const Hypothesis& h,
     g.opening_width = opening;
     g.finger_points = {g.center - 0.5 * opening * closing, g.center + 0.5 * opening * closing};
     out.picks.push_back(g);
-    const int rr = static_cast<int>(std::ceil(rad_cells));
-    const int rc = static_cast<int>(std::ceil(rad_cells * sx));
-    for (int dr = -rr; dr <= rr; ++dr)
-      for (int dc = -rc; dc <= rc; ++dc) {
-        const int r = best.row + dr, c = best.col + dc;
-        if (r < 0 || c < 0 || r > rows || c > cols) continue;
-        const double dx = dc / sx, dy = dr;
-        if (dx * dx + dy * dy <= rad_cells * rad_cells || (dr == 0 && dc == 0))
-          mask[static_cast<std::size_t>(r) * (cols + 1) + c] = 0;
-      }
   }
   if (cpu_ms) (*cpu_ms)["weighting"] += msSince(t0);
   return out;

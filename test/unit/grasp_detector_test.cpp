@@ -271,4 +271,19 @@ TEST(GraspDetector, PrefilterRejectsWindowsButKeepsTheGraspsOnTheRealClouds) {
   }
   EXPECT_GT(rejected, windows * 3 / 10) << rejected << " of " << windows;
   EXPECT_LE(lost, positives / 200) << lost << " of " << positives << " graspable windows lost";
+  // The full search (tilts, widths): the same three best grasps.
+  DetectorParameters full_with = DetectorParameters::full(), full_without = full_with;
+  full_with.top_k = full_without.top_k = 3;
+  full_without.use_prefilter = false;
+  const GraspDetector full_cascade = detector(full_with), full_plain = detector(full_without);
+  for (const char* name : {"pcd1", "table1_kinect"}) {
+    SCOPED_TRACE(name);
+    const auto cloud = loadCloud(kRealClouds + "/" + name + ".pcd");
+    const DetectionResult ra = full_cascade.detect(cloud), rb = full_plain.detect(cloud);
+    ASSERT_EQ(ra.grasps.size(), rb.grasps.size());
+    for (std::size_t k = 0; k < ra.grasps.size(); ++k) {
+      EXPECT_LT((ra.grasps[k].center - rb.grasps[k].center).norm(), 1e-6) << k;
+      EXPECT_NEAR(ra.grasps[k].score, rb.grasps[k].score, 1e-6) << k;
+    }
+  }
 }
