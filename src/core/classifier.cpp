@@ -184,6 +184,17 @@ double RangeScaler::scale(int feature, double value) const {
   return lower_ + (upper_ - lower_) * (value - mn) / (mx - mn);
 }
 
+void RangeScaler::affine(Eigen::RowVectorXd& mul, Eigen::RowVectorXd& add) const {
+  mul = Eigen::RowVectorXd::Zero(featureCount());
+  add = Eigen::RowVectorXd::Zero(featureCount());
+  for (int j = 0; j < featureCount(); ++j) {
+    const double mn = min_[static_cast<std::size_t>(j)], mx = max_[static_cast<std::size_t>(j)];
+    if (mx == mn) continue;  // svm-scale omits the feature
+    mul[j] = (upper_ - lower_) / (mx - mn);
+    add[j] = lower_ - mn * mul[j];
+  }
+}
+
 void RangeScaler::apply(FeatureMatrix& data) const {
   if (data.cols() != featureCount())
     throw std::invalid_argument("RangeScaler: " + std::to_string(data.cols()) +
@@ -227,16 +238,7 @@ SvmClassifier::SvmClassifier(const std::string& model_path, const std::string& r
   coef_.tail(dots_.padded() - m).setZero();
   neg_g_sv_sq_ = Eigen::ArrayXf::Zero(dots_.padded());
   neg_g_sv_sq_.head(m) = -static_cast<float>(gamma_) * sv_.rowwise().squaredNorm().array();
-  // svm-scale as one multiply-add per feature: scaled = raw * mul + add (mul = add = 0 for a
-  // constant feature, which svm-scale omits).
-  scale_mul_ = Eigen::RowVectorXd::Zero(expected_features);
-  scale_add_ = Eigen::RowVectorXd::Zero(expected_features);
-  for (int j = 0; j < expected_features; ++j) {
-    const double mn = scaler_.min()[static_cast<std::size_t>(j)], mx = scaler_.max()[static_cast<std::size_t>(j)];
-    if (mx == mn) continue;
-    scale_mul_[j] = (scaler_.upper() - scaler_.lower()) / (mx - mn);
-    scale_add_[j] = scaler_.lower() - mn * scale_mul_[j];
-  }
+  scaler_.affine(scale_mul_, scale_add_);
   if (model_->param.kernel_type == LINEAR) {
     // sum_i coef_i <s_i, scaled> = <w, raw * mul + add>: one weight vector on the raw features
     // and a constant, whatever the number of SVs.
@@ -322,19 +324,24 @@ CascadeClassifier::CascadeClassifier(std::shared_ptr<const Classifier> first, st
 
 void CascadeClassifier::decide(const FeatureRows& raw, Eigen::VectorXd& out) const {
   first_->decide(raw, out);
-  // Per-thread scratch, grown once: the rows that pass, and the full classifier's values.
-  thread_local std::vector<Eigen::Index> pass;
-  thread_local FeatureMatrix rows;
-  thread_local Eigen::VectorXd full;
+  thread_local std::vector<Eigen::Index> pass;  // per-thread scratch, grown once
   pass.clear();
   for (Eigen::Index i = 0; i < out.size(); ++i)
     if (out[i] > 0.0) pass.push_back(i);
-  if (pass.empty()) return;
-  const Eigen::Index m = static_cast<Eigen::Index>(pass.size());
+  decideListed(raw, pass, out);
+}
+
+void CascadeClassifier::decideListed(const FeatureRows& raw, const std::vector<Eigen::Index>& listed,
+                                     Eigen::VectorXd& out) const {
+  if (listed.empty()) return;
+  // Per-thread scratch, grown once: the listed rows and the full classifier's values.
+  thread_local FeatureMatrix rows;
+  thread_local Eigen::VectorXd full;
+  const Eigen::Index m = static_cast<Eigen::Index>(listed.size());
   if (rows.rows() < m || rows.cols() != raw.cols()) rows.resize(std::max(m, rows.rows()), raw.cols());
-  for (Eigen::Index k = 0; k < m; ++k) rows.row(k) = raw.row(pass[static_cast<std::size_t>(k)]);
+  for (Eigen::Index k = 0; k < m; ++k) rows.row(k) = raw.row(listed[static_cast<std::size_t>(k)]);
   full_->decide(rows.topRows(m), full);
-  for (Eigen::Index k = 0; k < m; ++k) out[pass[static_cast<std::size_t>(k)]] = full[k];
+  for (Eigen::Index k = 0; k < m; ++k) out[listed[static_cast<std::size_t>(k)]] = full[k];
 }
 
 ModelFiles ModelFiles::inFolder(const std::string& dir) {

@@ -212,38 +212,29 @@ HypothesisGrids GraspDetector::run(const Prepared& prep, const Hypothesis& h,
   out.decision.setConstant(rows + 1, cols + 1, std::numeric_limits<float>::quiet_NaN());
   IndicatorGrid indicator = IndicatorGrid::Zero(rows + 1, cols + 1);
   IndicatorGrid margin = IndicatorGrid::Zero(rows + 1, cols + 1);
-  // Per-thread buffers, grown once and reused by every hypothesis: the features of every
-  // window, and (cascade) the rows the full model has to see.
+  // Per-thread feature buffer, grown once and reused by every hypothesis.
   thread_local std::vector<double> buffer;
-  thread_local FeatureMatrix subset;
-  thread_local Eigen::VectorXd sub_dec;
   const std::size_t d = static_cast<std::size_t>(features_.size());
   if (buffer.size() < n * d) buffer.resize(n * d);
   Eigen::Map<FeatureMatrix> x(buffer.data(), static_cast<Eigen::Index>(n), features_.size());
   // Cascade: windows its first stage rejects are "unknown" (their value is the first stage's,
   // <= 0) until the full model has seen them.
   const auto* cascade = dynamic_cast<const CascadeClassifier*>(classifier_.get());
-  std::vector<unsigned char> known(n, 1);
-  std::vector<int> window_at;  // corner cell -> window index (cascade only)
+  std::vector<unsigned char> known;  // per window: the full model has seen it (cascade only)
+  std::vector<int> window_at;        // corner cell -> window index (cascade only)
   Eigen::VectorXd dec;
-  auto setDecision = [&](std::size_t i, double value) {
-    const int r = grid.windows[i].row0 + half, c = grid.windows[i].col0 + half;
-    dec[static_cast<Eigen::Index>(i)] = value;
+  auto setDecision = [&](Eigen::Index i) {
+    const double value = dec[i];
+    const int r = grid.windows[static_cast<std::size_t>(i)].row0 + half;
+    const int c = grid.windows[static_cast<std::size_t>(i)].col0 + half;
     out.decision(r, c) = static_cast<float>(value);
     indicator(r, c) = value > 0.0 ? 1.0f : 0.0f;
     margin(r, c) = value > 0.0 ? static_cast<float>(value) : 0.0f;
   };
   // Runs the full model on the listed windows and records their values.
-  auto decideFull = [&](const std::vector<std::size_t>& list) {
-    if (list.empty()) return;
-    const Eigen::Index m = static_cast<Eigen::Index>(list.size());
-    if (subset.rows() < m || subset.cols() != x.cols()) subset.resize(std::max(m, subset.rows()), x.cols());
-    for (Eigen::Index k = 0; k < m; ++k) subset.row(k) = x.row(static_cast<Eigen::Index>(list[static_cast<std::size_t>(k)]));
-    cascade->full().decide(subset.topRows(m), sub_dec);
-    for (Eigen::Index k = 0; k < m; ++k) {
-      known[list[static_cast<std::size_t>(k)]] = 1;
-      setDecision(list[static_cast<std::size_t>(k)], sub_dec[k]);
-    }
+  auto decideFull = [&](const std::vector<Eigen::Index>& list) {
+    cascade->decideListed(x, list, dec);
+    for (Eigen::Index i : list) setDecision(i);
   };
   if (n > 0) {
     for (std::size_t i = 0; i < n; ++i)
@@ -253,16 +244,17 @@ HypothesisGrids GraspDetector::run(const Prepared& prep, const Hypothesis& h,
     t0 = Clock::now();
     if (!cascade) {
       classifier_->decide(x, dec);
-      for (std::size_t i = 0; i < n; ++i) setDecision(i, dec[static_cast<Eigen::Index>(i)]);
+      for (std::size_t i = 0; i < n; ++i) setDecision(static_cast<Eigen::Index>(i));
     } else {
       cascade->first().decide(x, dec);
+      known.assign(n, 1);
       window_at.assign(static_cast<std::size_t>(rows + 1) * (cols + 1), -1);
-      std::vector<std::size_t> pass;
+      std::vector<Eigen::Index> pass;
       for (std::size_t i = 0; i < n; ++i) {
         window_at[static_cast<std::size_t>(grid.windows[i].row0 + half) * (cols + 1) + grid.windows[i].col0 + half] =
             static_cast<int>(i);
-        setDecision(i, dec[static_cast<Eigen::Index>(i)]);
-        if (dec[static_cast<Eigen::Index>(i)] > 0.0) pass.push_back(i);
+        setDecision(static_cast<Eigen::Index>(i));
+        if (dec[static_cast<Eigen::Index>(i)] > 0.0) pass.push_back(static_cast<Eigen::Index>(i));
         else known[i] = 0;
       }
       decideFull(pass);
@@ -306,7 +298,7 @@ HypothesisGrids GraspDetector::run(const Prepared& prep, const Hypothesis& h,
         }
     }
     if (!cascade) break;
-    std::vector<std::size_t> unknown;
+    std::vector<Eigen::Index> unknown;
     const int kr = static_cast<int>(kernel_.weights.rows()) / 2, kc = static_cast<int>(kernel_.weights.cols()) / 2;
     for (const Pick& pk : picks)
       for (int dr = -kr; dr <= kr; ++dr)
@@ -316,7 +308,7 @@ HypothesisGrids GraspDetector::run(const Prepared& prep, const Hypothesis& h,
           const int i = window_at[static_cast<std::size_t>(r) * (cols + 1) + c];
           if (i < 0 || known[static_cast<std::size_t>(i)]) continue;
           known[static_cast<std::size_t>(i)] = 1;  // listed once
-          unknown.push_back(static_cast<std::size_t>(i));
+          unknown.push_back(i);
         }
     if (unknown.empty()) break;
     decideFull(unknown);

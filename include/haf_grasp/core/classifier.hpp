@@ -47,6 +47,9 @@ class RangeScaler {
   double scale(int feature, double value) const;
   /// Scales every row in place. @throw std::invalid_argument on a column-count mismatch.
   void apply(FeatureMatrix& data) const;
+  /// The same map as one multiply-add per feature, scaled = raw * mul + add (mul = add = 0
+  /// for a constant feature); equal to scale() up to rounding, for batched evaluation.
+  void affine(Eigen::RowVectorXd& mul, Eigen::RowVectorXd& add) const;
 
   double lower() const { return lower_; }
   double upper() const { return upper_; }
@@ -117,6 +120,9 @@ class CascadeClassifier : public Classifier {
   CascadeClassifier(std::shared_ptr<const Classifier> first, std::shared_ptr<const Classifier> full);
   int featureCount() const override { return full_->featureCount(); }
   void decide(const FeatureRows& raw, Eigen::VectorXd& out) const override;
+  /// The full classifier on the rows @p listed of @p raw only: out[listed[k]] gets its value,
+  /// the other entries of @p out (sized like raw) are left as they are.
+  void decideListed(const FeatureRows& raw, const std::vector<Eigen::Index>& listed, Eigen::VectorXd& out) const;
   const Classifier& first() const { return *first_; }
   const Classifier& full() const { return *full_; }
 
