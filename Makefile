@@ -6,7 +6,9 @@
 #   make model-quick  the same pipeline at small scale (<= 3 min) into out/model_quick
 SHELL := /bin/bash
 ROOT := $(abspath $(dir $(lastword $(MAKEFILE_LIST))))
-WS ?= $(ROOT)/.ws
+# The catkin workspace lives beside the clone, not inside it: a workspace inside the package
+# links the package into its own src/, and rosrun/roslaunch/rospack crawl that loop.
+WS ?= $(ROOT)_ws
 SHARED ?= $(abspath $(ROOT)/../shared)
 BUILD_TYPE ?= Release
 JOBS ?= 2

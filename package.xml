@@ -18,6 +18,8 @@
   <depend>nlohmann-json-dev</depend>
   <depend>libpng-dev</depend>
   <depend>bullet</depend>
+  <!-- physics judge (MuJoCo C API) -->
+  <depend>libmujoco-dev</depend>
   <depend>yaml-cpp</depend>
 
   <!-- ROS 1 layer: messages, grasp_server / grasp_client nodes, rviz markers -->
@@ -35,6 +37,7 @@
   <depend>tf2_ros</depend>
   <depend>tf2_eigen</depend>
   <depend>rosbag</depend>
+  <depend>dynamic_reconfigure</depend>
   <!-- approach planning and driver: PlanGrasp / ExecuteTrajectory actions, robot models -->
   <depend>trajectory_msgs</depend>
   <exec_depend>robot_state_publisher</exec_depend>
@@ -47,8 +50,13 @@
   <depend>octomap</depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>rviz</exec_depend>
+  <exec_depend>rosbash</exec_depend>
+  <!-- Python module (pybind11) -->
+  <build_depend>pybind11-dev</build_depend>
+  <depend>python3-numpy</depend>
 
   <test_depend>rostest</test_depend>
+  <test_depend>roslaunch</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>benchmark</test_depend>
 </package>
