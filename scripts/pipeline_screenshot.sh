@@ -2,11 +2,11 @@
 # Runs pipeline.launch with rviz under Xvfb for one robot and saves a screenshot after the pick
 # (the arm holding the lifted grasp): doc/images/pipeline_<robot>.png (or $2).
 #   bash scripts/pipeline_screenshot.sh pr2 [out.png]      CLOUD=... WAIT=... WS=... override
-# Needs a built workspace (WS, default .ws), Xvfb, rviz, xwd and ImageMagick's convert (see
-# scripts/rviz_screenshot.sh, which installs them). Own ROS master port: no clash with roscore.
+# Needs a built workspace (WS, default <clone>_ws), Xvfb, rviz, xwd and ImageMagick's convert (see
+# scripts/dependencies.tsv; install_deps.sh installs them). Own ROS master port: no clash with roscore.
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
-WS="${WS:-$ROOT/.ws}"
+WS="${WS:-${ROOT}_ws}"
 ROBOT="${1:-schunk_lwa}"
 OUT="${2:-$ROOT/doc/images/pipeline_$ROBOT.png}"
 CLOUD="${CLOUD:-$ROOT/data/demo/synthetic_scene.pcd}"

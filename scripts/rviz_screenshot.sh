@@ -1,26 +1,19 @@
 #!/usr/bin/env bash
 # Runs the demo (grasp_server + grasp_client on the bundled synthetic scene) with rviz under
 # Xvfb and saves a screenshot: doc/images/rviz_demo.png (or $1).
-# Needs: a built workspace (WS, default .ws of `make build`), xvfb, rviz, x11-apps (xwd) and
+# Needs: a built workspace (WS, default <clone>_ws of `make build`), xvfb, rviz, x11-apps (xwd) and
 # imagemagick (convert). Uses its own ROS master port, so it does not disturb a running roscore.
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
-WS="${WS:-$ROOT/.ws}"
+WS="${WS:-${ROOT}_ws}"
 OUT="${1:-$ROOT/doc/images/rviz_demo.png}"
 PCD="${PCD:-$ROOT/data/demo/synthetic_scene.pcd}"
 DISPLAY_NUM="${DISPLAY_NUM:-97}"
 PORT="${ROS_PORT:-11397}"
 WAIT="${WAIT:-15}"  # [s] rviz start-up and rendering under software GL
 export PATH=/usr/bin:/bin:$PATH
-# The viewer packages are not needed to build or test, so they are installed only here.
-viewer_packages=(rviz xvfb xauth x11-apps imagemagick)
-missing=()
-for p in "${viewer_packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ] && [ "$(id -u)" -eq 0 ]; then
-  apt-get update -q && apt-get install -y -q --no-install-recommends "${missing[@]}"
-fi
+# rviz, Xvfb, xwd and convert come from scripts/dependencies.tsv like every other package.
+bash "$ROOT/scripts/install_deps.sh"
 for tool in Xvfb xwd /usr/bin/convert rviz roslaunch; do
   command -v "$tool" > /dev/null || { echo "rviz_screenshot: $tool not found" >&2; exit 1; }
 done
