@@ -24,6 +24,7 @@ haf_add_ros_free_library(haf_grasp_sim
   src/sim/grasp_judge.cpp
   src/sim/baselines.cpp
   src/sim/benchmark.cpp
+  src/sim/oracle.cpp
 )
 target_include_directories(haf_grasp_sim SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
 target_compile_definitions(haf_grasp_sim PUBLIC BT_USE_DOUBLE_PRECISION)
@@ -54,7 +55,7 @@ install(TARGETS haf_grasp_sim haf_grasp_training_sim haf_sim haf_train
 install(DIRECTORY config/grippers DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/config)
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t sim_scene_test sim_sensor_test sim_judge_test sim_bench_test)
+  foreach(t sim_scene_test sim_sensor_test sim_judge_test sim_bench_test sim_oracle_test)
     catkin_add_gtest(${t} test/unit/${t}.cpp)
     target_link_libraries(${t} haf_grasp_sim)
     target_compile_definitions(${t} PRIVATE HAF_SHARED_DIR="${HAF_SHARED_DIR}"

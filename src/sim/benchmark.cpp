@@ -63,11 +63,12 @@ RoundRecord runRound(const ObjectSet& objects, const GraspMethod& method, const 
   }
   rec.generate_ms = msSince(t_round);
   rec.objects_placed = static_cast<int>(scene.objects.size());
-  rec.camera = defaultCameraPose(0);
+  rec.camera = cameraPose(params.camera, 0);
+  const Eigen::Isometry3d cam0_T_cam1 = rec.camera.inverse() * cameraPose(params.camera, 1);
   View view;
   view.world_T_camera = rec.camera;
   view.width = sensor.intrinsics().width;
-  view.height = sensor.intrinsics().height;
+  view.height = sensor.intrinsics().height * params.views;
   view.search_half = params.scene.type == SceneType::kBasket ? params.scene.workspace_half + 0.01 : 0.3;
   const int max_attempts = 2 * rec.objects_placed + params.extra_attempts;
   int consecutive = 0;
@@ -85,6 +86,9 @@ RoundRecord runRound(const ObjectSet& objects, const GraspMethod& method, const 
     auto t = std::chrono::steady_clock::now();
     const DepthImage image = sensor.render(scene, rec.camera, mix(rec.scene_seed, 1000 + attempt));
     view.cloud = sensor.toCloud(image);
+    if (params.views == 2)
+      appendView(view.cloud, sensor.toCloud(sensor.render(scene, rec.camera * cam0_T_cam1, mix(rec.scene_seed, 3000 + attempt))),
+                 cam0_T_cam1);
     if (method.needsFiles()) {
       const std::string stem = params.work_dir + "/view_w" + std::to_string(worker) + "_" + safeName(method.name()) + "_r" +
                                std::to_string(round) + "_a" + std::to_string(attempt);
@@ -157,12 +161,23 @@ int RoundRecord::successes() const {
   return n;
 }
 
+void appendView(std::vector<Eigen::Vector3f>& cloud, const std::vector<Eigen::Vector3f>& other,
+                const Eigen::Isometry3d& cam0_T_other) {
+  const Eigen::Isometry3f t = cam0_T_other.cast<float>();
+  cloud.reserve(cloud.size() + other.size());
+  for (const auto& p : other) cloud.push_back(p.allFinite() ? Eigen::Vector3f(t * p) : p);
+}
+
 std::uint64_t roundSeed(std::uint64_t seed, int round) { return mix(seed, static_cast<std::uint64_t>(round)) % 1000000000000ull; }
 
 BenchmarkResult runBenchmark(const ObjectSet& objects, const std::vector<std::shared_ptr<const GraspMethod>>& methods,
                              const GraspJudge& judge, const DepthSensor& sensor, const BenchmarkParameters& params) {
   if (params.rounds <= 0) throw SimError(SimErrorCode::kBadInput, "the benchmark needs at least one round");
   if (methods.empty()) throw SimError(SimErrorCode::kBadInput, "the benchmark needs at least one method");
+  if (params.views != 1 && params.views != 2)
+    throw SimError(SimErrorCode::kBadInput, "the benchmark shows the methods 1 or 2 views (got " + std::to_string(params.views) + ")");
+  if (params.max_consecutive_failures <= 0)
+    throw SimError(SimErrorCode::kBadInput, "the stop rule needs at least 1 consecutive failure");
   const auto t0 = std::chrono::steady_clock::now();
   BenchmarkResult result;
   const int tasks = static_cast<int>(methods.size()) * params.rounds;
@@ -226,7 +241,12 @@ std::string benchmarkJson(const BenchmarkResult& result, const BenchmarkParamete
   nlohmann::json j;
   j["parameters"] = {{"scene", toString(params.scene.type)}, {"objects_per_scene", params.scene.num_objects},
                      {"rounds", params.rounds}, {"seed", params.seed}, {"threads", params.threads}, {"gripper", gripper},
-                     {"max_consecutive_failures", params.max_consecutive_failures}};
+                     {"max_consecutive_failures", params.max_consecutive_failures}, {"views", params.views},
+                     {"camera", toString(params.camera)}};
+  for (int v = 0; v < params.views; ++v) {
+    const Eigen::Isometry3d c = cameraPose(params.camera, v);
+    j["parameters"]["camera_poses"].push_back({{"eye", vecJson(c.translation())}, {"forward", vecJson(c.linear().col(2))}});
+  }
   j["wall_time_s"] = result.wall_ms / 1000.0;
   j["methods"] = nlohmann::json::array();
   for (const auto& s : result.summaries)
@@ -357,7 +377,8 @@ void writeBenchmarkReport(const BenchmarkResult& result, const BenchmarkParamete
      << "Scene `" << toString(params.scene.type) << "`, " << params.scene.num_objects << " objects per scene, "
      << params.rounds << " rounds, seed " << params.seed << ", gripper `" << gripper << "`, " << params.threads
      << " threads, wall time " << std::fixed << std::setprecision(1) << result.wall_ms / 1000.0 << " s.\n\n"
-     << "Protocol: render -> detect -> judge the best grasp -> remove the held objects -> repeat until the table is "
+     << "Protocol: render (" << params.views << (params.views == 1 ? " view" : " views fused") << ", camera `"
+     << toString(params.camera) << "`) -> detect -> judge the best grasp -> remove the held objects -> repeat until the table is "
         "clear, no grasp is found, or " << params.max_consecutive_failures << " consecutive failures.\n\n"
      << "| method | GSR | DR | attempts | approach collision | empty | slipped | failed rounds | detection [ms] | round [s] |\n"
      << "|---|---|---|---|---|---|---|---|---|---|\n";

@@ -117,6 +117,25 @@ Eigen::Isometry3d defaultCameraPose(int view) {
   return lookAt(Eigen::Vector3d(side * 0.55, 0.0, 0.55), Eigen::Vector3d(0.0, 0.0, 0.0));
 }
 
+std::string toString(CameraSetup setup) { return setup == CameraSetup::kSideView ? "side" : "head"; }
+
+CameraSetup cameraSetupFromString(const std::string& name) {
+  if (name == "side") return CameraSetup::kSideView;
+  if (name == "head") return CameraSetup::kRobotHead;
+  throw SimError(SimErrorCode::kBadInput, "unknown camera setup '" + name + "' (side, head)");
+}
+
+Eigen::Isometry3d cameraPose(CameraSetup setup, int view) {
+  if (setup == CameraSetup::kRobotHead) return defaultCameraPose(view);
+  // GIGA's ClutterRemovalSim (sideview): workspace size s = 0.3 m, table at z = 0.05 in its
+  // frame, camera_on_sphere(origin = (s/2, s/2, s/3), r = 2 s, theta = pi/3, phi = -pi/2).
+  const double s = 0.3, r = 2.0 * s, theta = M_PI / 3.0, target_height = s / 3.0 - 0.05;
+  const double side = view == 0 ? -1.0 : 1.0;
+  const Eigen::Vector3d target(0.0, 0.0, target_height);
+  const Eigen::Vector3d eye = target + Eigen::Vector3d(0.0, side * r * std::sin(theta), r * std::cos(theta));
+  return lookAt(eye, target);
+}
+
 DepthSensor::DepthSensor(CameraIntrinsics intrinsics, DepthNoiseParameters noise)
     : intrinsics_(intrinsics), noise_(noise) {
   if (intrinsics_.width <= 0 || intrinsics_.height <= 0 || !(intrinsics_.fx > 0) || !(intrinsics_.fy > 0))

@@ -21,7 +21,9 @@ struct BenchmarkParameters {
   int rounds = 10;
   std::uint64_t seed = 0;           ///< round r uses scene seed roundSeed(seed, r)
   int threads = 2;                  ///< worker threads over (method, round) pairs
-  int max_consecutive_failures = 2; ///< the protocol's stop rule
+  int max_consecutive_failures = 2; ///< the protocol's stop rule (VGN/GIGA: 2)
+  int views = 1;                    ///< 1: the methods see view 0; 2: views 0 and 1 fused (the paper's two Kinects)
+  CameraSetup camera = CameraSetup::kSideView;  ///< default: the published benchmark's single side view
   int extra_attempts = 2;           ///< at most 2 * objects + extra_attempts attempts per round
   int scene_images = 3;             ///< rounds whose first view is drawn in the report
   std::string work_dir;             ///< where views are written for methods that need files
@@ -68,8 +70,15 @@ struct BenchmarkResult {
 
 std::uint64_t roundSeed(std::uint64_t seed, int round);
 
+/// Appends @p other (an organised cloud in its camera frame) to @p cloud (in view 0's camera
+/// frame), transformed by @p cam0_T_other: the fused cloud is organised as the views stacked
+/// vertically (width W, height 2H), NaN where a view has no return.
+void appendView(std::vector<Eigen::Vector3f>& cloud, const std::vector<Eigen::Vector3f>& other,
+                const Eigen::Isometry3d& cam0_T_other);
+
 /// Runs the protocol for every method on the same scenes. A round whose scene cannot be
 /// generated or whose detector fails is recorded with its error, never dropped.
+/// @throw SimError(kBadInput) for rounds <= 0, no method, views not 1 or 2, max_consecutive_failures <= 0.
 BenchmarkResult runBenchmark(const ObjectSet& objects, const std::vector<std::shared_ptr<const GraspMethod>>& methods,
                              const GraspJudge& judge, const DepthSensor& sensor, const BenchmarkParameters& params);
 

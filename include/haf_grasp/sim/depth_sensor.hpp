@@ -59,6 +59,21 @@ Eigen::Isometry3d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& targ
 /// looking at the table centre), 1 = the same from the opposite side (the paper's second Kinect).
 Eigen::Isometry3d defaultCameraPose(int view = 0);
 
+/// Camera placements of the benchmark.
+enum class CameraSetup {
+  /// The published clutter-removal benchmark (VGN / GIGA "side view", GIGA RSS 2021 Table I):
+  /// a 30 x 30 cm workspace, the camera on a sphere of radius 0.6 m around a point 5 cm above the
+  /// workspace centre, 60 deg from the vertical, on the -y side: eye (0, -0.520, 0.35), target
+  /// (0, 0, 0.05) in our table frame. View 1 is the mirror image on the +y side.
+  kSideView,
+  kRobotHead,  ///< defaultCameraPose(): eye (-0.55, 0, 0.55) looking at the table centre; view 1 opposite
+};
+std::string toString(CameraSetup setup);
+/// "side" or "head". @throw SimError(kBadInput) for another name.
+CameraSetup cameraSetupFromString(const std::string& name);
+/// world_T_camera of view 0 or 1 of @p setup.
+Eigen::Isometry3d cameraPose(CameraSetup setup, int view = 0);
+
 class DepthSensor {
  public:
   explicit DepthSensor(CameraIntrinsics intrinsics = {}, DepthNoiseParameters noise = {});

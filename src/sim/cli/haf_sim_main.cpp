@@ -2,12 +2,14 @@
 // Exit codes: 0 ok, 1 unexpected error, 2 usage, 3..9 haf_grasp::sim::SimErrorCode.
 #include "haf_grasp/sim/benchmark.hpp"
 #include "haf_grasp/sim/error.hpp"
+#include "haf_grasp/sim/oracle.hpp"
 #ifdef HAF_SIM_WITH_DETECTOR
 #include "haf_grasp/sim/haf_method.hpp"
 #endif
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -28,7 +30,10 @@ const char* kUsage =
     "  haf_sim bench  --scene TYPE --objects DIR|procedural --objects-per-scene N --rounds R --seed S\n"
     "                 --method haf|random|highest|cmd:\"COMMAND\" [--method ...] [--model DIR (default data/model)]\n"
     "                 [--gripper YAML (default config/grippers/generic_8cm.yaml)]\n"
-    "                 [--threads T] [--keep-views] --out DIR\n";
+    "                 [--views 1|2 (default 1)] [--camera side|head (default side)] [--max-failures N (default 2)]\n"
+    "                 [--threads T] [--keep-views] --out DIR\n"
+    "  haf_sim oracle --objects DIR|procedural[:kind,...] [--poses K (default 3)] [--gripper YAML|NAME] [--seed S]\n"
+    "                 [--force-scale F (default 1)] [--per-kind N (default 3)] [--threads T] [--out FILE.json]\n";
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -51,6 +56,14 @@ struct Args {
     char* end = nullptr;
     const long v = std::strtol(values.at(k).c_str(), &end, 10);
     if (end == values.at(k).c_str() || *end) throw UsageError("--" + k + " must be an integer, got '" + values.at(k) + "'");
+    return v;
+  }
+  double real(const std::string& k, double fallback) const {
+    if (!has(k)) return fallback;
+    char* end = nullptr;
+    const double v = std::strtod(values.at(k).c_str(), &end);
+    if (end == values.at(k).c_str() || *end || !std::isfinite(v))
+      throw UsageError("--" + k + " must be a number, got '" + values.at(k) + "'");
     return v;
   }
 };
@@ -103,6 +116,18 @@ void makeDir(const std::string& dir) {
 
 std::string defaultGripper() { return std::string(HAF_SOURCE_DIR) + "/config/grippers/generic_8cm.yaml"; }
 
+/// --gripper takes a YAML path or the name of a file in config/grippers (pr2, generic_8cm, ...).
+std::string gripperPath(const std::string& value) {
+  const bool is_path = value.find('/') != std::string::npos || (value.size() > 5 && value.substr(value.size() - 5) == ".yaml");
+  if (is_path) return value;
+  const std::string path = std::string(HAF_SOURCE_DIR) + "/config/grippers/" + value + ".yaml";
+  struct stat st;
+  if (::stat(path.c_str(), &st) != 0)
+    throw SimError(SimErrorCode::kBadInput, "unknown gripper '" + value +
+                                                "' (a YAML path, or a name in config/grippers: generic_8cm, pr2, hand_prosthesis)");
+  return path;
+}
+
 int cmdScene(const Args& a) {
   SceneParameters p;
   p.type = sceneTypeFromString(a.get("type"));
@@ -137,7 +162,7 @@ int cmdRender(const Args& a) {
 
 int cmdJudge(const Args& a) {
   const Scene scene = sceneFromJson(readText(a.get("scene")));
-  const GraspJudge judge(loadGripper(a.get("gripper", defaultGripper())));
+  const GraspJudge judge(loadGripper(a.has("gripper") ? gripperPath(a.get("gripper")) : defaultGripper()));
   std::vector<Grasp> grasps;
   if (a.has("grasp")) {
     grasps = parseDetectorJson("{\"frame\": \"world\", \"grasps\": [" + a.get("grasp") + "]}", Eigen::Isometry3d::Identity(),
@@ -165,12 +190,17 @@ int cmdBench(const Args& a) {
   p.seed = static_cast<std::uint64_t>(a.number("seed", 0));
   p.threads = static_cast<int>(a.number("threads", 2));
   p.keep_views = a.flags.count("keep-views") > 0;
+  p.views = static_cast<int>(a.number("views", 1));
+  p.camera = cameraSetupFromString(a.get("camera", "side"));
+  p.max_consecutive_failures = static_cast<int>(a.number("max-failures", 2));
   if (p.rounds <= 0) throw UsageError("--rounds must be positive");
+  if (p.views != 1 && p.views != 2) throw UsageError("--views must be 1 or 2");
+  if (p.max_consecutive_failures <= 0) throw UsageError("--max-failures must be positive");
   if (p.scene.num_objects <= 0) throw SimError(SimErrorCode::kNoObjects, "--objects-per-scene must be positive (zero objects)");
   const std::string out = a.get("out");
   makeDir(out);
   p.work_dir = out + "/views";
-  const std::string gripper_path = a.get("gripper", defaultGripper());
+  const std::string gripper_path = a.has("gripper") ? gripperPath(a.get("gripper")) : defaultGripper();
   const GraspJudge judge(loadGripper(gripper_path));
   const ObjectSet objects = ObjectSet::fromSpec(a.get("objects"));
   if (a.methods.empty()) throw UsageError("missing --method");
@@ -210,6 +240,28 @@ int cmdBench(const Args& a) {
   return 0;
 }
 
+int cmdOracle(const Args& a) {
+  OracleParameters p;
+  p.poses = static_cast<int>(a.number("poses", 3));
+  p.seed = static_cast<std::uint64_t>(a.number("seed", 0));
+  p.threads = static_cast<int>(a.number("threads", 2));
+  p.force_scale = a.real("force-scale", 1.0);
+  p.procedural_per_kind = static_cast<int>(a.number("per-kind", 3));
+  if (p.poses <= 0) throw UsageError("--poses must be a positive integer (got " + a.get("poses") + ")");
+  if (!(p.force_scale > 0)) throw UsageError("--force-scale must be positive (got " + a.get("force-scale") + ")");
+  if (p.procedural_per_kind <= 0) throw UsageError("--per-kind must be a positive integer");
+  if (p.threads <= 0) throw UsageError("--threads must be a positive integer");
+  const GripperParameters gripper = loadGripper(a.has("gripper") ? gripperPath(a.get("gripper")) : defaultGripper());
+  const auto objects = oracleObjects(a.get("objects"), p.procedural_per_kind, p.seed);
+  const OracleReport report = runOracle(objects, gripper, p);
+  std::cout << oracleSummaryText(report);
+  if (a.has("out")) {
+    writeText(a.get("out"), oracleJson(report) + "\n");
+    std::cout << "-> " << a.get("out") << "\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -224,9 +276,10 @@ int main(int argc, char** argv) {
     if (command == "render") return cmdRender(args);
     if (command == "judge") return cmdJudge(args);
     if (command == "bench") return cmdBench(args);
+    if (command == "oracle") return cmdOracle(args);
     throw UsageError("unknown command '" + command + "'");
   } catch (const UsageError& e) {
-    std::cerr << "haf_sim: " << e.what() << "\n" << kUsage;
+    std::cerr << "haf_sim: " << e.what() << " (haf_sim --help for usage)\n";
     return 2;
   } catch (const SimError& e) {
     std::cerr << "haf_sim: error: " << e.what() << "\n";
