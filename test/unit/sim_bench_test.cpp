@@ -7,7 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <mutex>
 #include <fstream>
 #include <sstream>
 #include <sys/stat.h>
@@ -69,7 +71,157 @@ const char* kTetra =
     "facet normal 0 0 1\n outer loop\n vertex 0 0 0\n vertex 0 0.05 0\n vertex 0 0 0.05\n endloop\nendfacet\n"
     "facet normal 0 0 1\n outer loop\n vertex 0.05 0 0\n vertex 0 0.05 0\n vertex 0 0 0.05\n endloop\nendfacet\nendsolid t\n";
 
+/// A test method: records the clouds it is shown, and either proposes nothing or a grasp in
+/// the air above the table centre (which always comes out empty).
+class RecordingMethod : public GraspMethod {
+ public:
+  explicit RecordingMethod(bool propose_air) : propose_air_(propose_air) {}
+  std::string name() const override { return propose_air_ ? "air" : "watcher"; }
+  Proposal propose(const View& view, Rng&) const override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      views_.push_back(view);
+    }
+    Proposal p;
+    if (propose_air_) {
+      Grasp g;
+      g.center = Eigen::Vector3d(0.25, 0.25, 0.5);
+      g.opening_width = 0.08;
+      p.grasps.push_back(g);
+    }
+    return p;
+  }
+  std::vector<View> views() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return views_;
+  }
+
+ private:
+  bool propose_air_;
+  mutable std::mutex mutex_;
+  mutable std::vector<View> views_;
+};
+
 }  // namespace
+
+TEST(SimBench, DefaultProtocolIsTheSideViewBenchmark) {
+  const BenchmarkParameters p;
+  EXPECT_EQ(p.views, 1);
+  EXPECT_EQ(p.camera, CameraSetup::kSideView);
+  EXPECT_EQ(p.max_consecutive_failures, 2);
+  // GIGA's side view: radius 0.6 m around (0, 0, 0.05), 60 deg from the vertical, on -y.
+  const Eigen::Isometry3d c0 = cameraPose(CameraSetup::kSideView, 0);
+  EXPECT_TRUE(c0.translation().isApprox(Eigen::Vector3d(0, -0.6 * std::sin(M_PI / 3), 0.05 + 0.3), 1e-12))
+      << c0.translation().transpose();
+  const Eigen::Vector3d forward = c0.linear().col(2);
+  EXPECT_TRUE(forward.isApprox((Eigen::Vector3d(0, 0, 0.05) - c0.translation()).normalized(), 1e-12));
+  EXPECT_GT((c0.linear().col(1)).dot(Eigen::Vector3d(0, 0, -1)), 0.0);  // image down = world down-ish
+  const Eigen::Isometry3d c1 = cameraPose(CameraSetup::kSideView, 1);
+  EXPECT_TRUE(c1.translation().isApprox(Eigen::Vector3d(0, 0.6 * std::sin(M_PI / 3), 0.35), 1e-12));
+  EXPECT_TRUE(cameraPose(CameraSetup::kRobotHead, 1).isApprox(defaultCameraPose(1)));
+  EXPECT_EQ(cameraSetupFromString("side"), CameraSetup::kSideView);
+  EXPECT_THROW(cameraSetupFromString("top"), SimError);
+}
+
+TEST(SimBench, TwoViewsShowTheFarSide) {
+  // A sphere alone: its lower far half (as seen from the -y camera) is visible only to view 1.
+  BenchmarkParameters p;
+  p.scene.type = SceneType::kSingle;
+  p.rounds = 1;
+  p.seed = 8;
+  const ObjectSet set = ObjectSet::fromSpec("procedural:sphere");
+  const Scene scene = generateScene(set, p.scene, roundSeed(p.seed, 0));
+  const Eigen::Vector3d c = scene.objects[0].pose.translation();
+  const double r = scene.objects[0].model->halfExtents().x();
+  DepthNoiseParameters noise;
+  noise.enabled = false;
+  const DepthSensor sensor({}, noise);
+  auto farSidePoints = [&](int views) {
+    p.views = views;
+    auto method = std::make_shared<RecordingMethod>(false);
+    const BenchmarkResult res = runBenchmark(set, {method}, GraspJudge(generic()), sensor, p);
+    EXPECT_EQ(res.rounds[0].stop_reason, "no_grasp");
+    const auto seen = method->views();
+    EXPECT_EQ(seen.size(), 1u);
+    if (seen.empty()) return -1;
+    EXPECT_EQ(seen[0].height, 480 * views);
+    EXPECT_EQ(seen[0].cloud.size(), static_cast<std::size_t>(640 * 480 * views));
+    EXPECT_TRUE(seen[0].world_T_camera.isApprox(cameraPose(CameraSetup::kSideView, 0)));
+    int far = 0, table_error = 0;
+    for (const auto& w : observedPoints(seen[0], -1.0)) {
+      if ((w - c).norm() < r + 0.003 && w.y() > c.y() + 0.5 * r && w.z() < c.z() + 0.2 * r) ++far;
+      if ((w - c).norm() > r + 0.02 && std::abs(w.z()) > 0.002) ++table_error;  // table points land at z = 0
+    }
+    EXPECT_EQ(table_error, 0);
+    return far;
+  };
+  EXPECT_EQ(farSidePoints(1), 0);
+  EXPECT_GT(farSidePoints(2), 50);
+  p.views = 3;
+  EXPECT_THROW(runBenchmark(set, {std::make_shared<RecordingMethod>(false)}, GraspJudge(generic()), sensor, p), SimError);
+}
+
+TEST(SimBench, StopRuleAndCounts) {
+  BenchmarkParameters p;
+  p.scene.type = SceneType::kPile;
+  p.scene.num_objects = 3;
+  p.rounds = 2;
+  p.seed = 2;
+  const ObjectSet set = ObjectSet::fromSpec("procedural:box");
+  for (int stop : {2, 3}) {
+    p.max_consecutive_failures = stop;
+    const BenchmarkResult r = runBenchmark(set, {std::make_shared<RecordingMethod>(true)}, GraspJudge(generic()), DepthSensor(), p);
+    for (const auto& round : r.rounds) {
+      EXPECT_EQ(round.stop_reason, "consecutive_failures");
+      EXPECT_EQ(static_cast<int>(round.attempts.size()), stop);
+    }
+    const MethodSummary& s = r.summaries[0];
+    EXPECT_EQ(s.attempts, 2 * stop);
+    EXPECT_EQ(s.empties, 2 * stop);
+    EXPECT_EQ(s.successes, 0);
+    EXPECT_DOUBLE_EQ(s.gsr, 0.0);
+    EXPECT_DOUBLE_EQ(s.dr, 0.0);
+  }
+}
+
+TEST(SimBench, GsrDrAndFailureCountsInResultsJson) {
+  BenchmarkParameters p;
+  p.scene.type = SceneType::kPile;
+  p.scene.num_objects = 3;
+  p.rounds = 3;
+  p.seed = 6;
+  p.views = 2;
+  const BenchmarkResult r = runBenchmark(ObjectSet::fromSpec("procedural:box,cylinder,sphere"),
+                                         {std::make_shared<HighestTopGrasp>(0.08)}, GraspJudge(generic()), DepthSensor(), p);
+  const nlohmann::json j = nlohmann::json::parse(benchmarkJson(r, p, "g"));
+  EXPECT_EQ(j["parameters"]["views"], 2);
+  EXPECT_EQ(j["parameters"]["camera"], "side");
+  EXPECT_EQ(j["parameters"]["camera_poses"].size(), 2u);
+  EXPECT_EQ(j["parameters"]["max_consecutive_failures"], 2);
+  int attempts = 0, successes = 0, placed = 0, removed = 0, collisions = 0, empties = 0, slips = 0;
+  for (const auto& round : j["rounds"]) {
+    placed += round["objects_placed"].get<int>();
+    removed += round["objects_removed"].get<int>();
+    for (const auto& g : round["grasps"]) {
+      ++attempts;
+      const std::string res = g["result"];
+      successes += res == "success";
+      collisions += res == "approach_collision";
+      empties += res == "empty";
+      slips += res == "slipped";
+    }
+  }
+  const auto& m = j["methods"][0];
+  ASSERT_GT(attempts, 0);
+  EXPECT_EQ(m["attempts"], attempts);
+  EXPECT_EQ(m["successes"], successes);
+  EXPECT_DOUBLE_EQ(m["gsr"].get<double>(), static_cast<double>(successes) / attempts);
+  EXPECT_DOUBLE_EQ(m["dr"].get<double>(), static_cast<double>(removed) / placed);
+  EXPECT_EQ(m["failures"]["approach_collision"], collisions);
+  EXPECT_EQ(m["failures"]["empty"], empties);
+  EXPECT_EQ(m["failures"]["slipped"], slips);
+  EXPECT_EQ(successes + collisions + empties + slips, attempts);
+}
 
 TEST(SimBench, SameSeedSameResults) {
   BenchmarkParameters p;
@@ -189,6 +341,15 @@ TEST(SimCli, BadInputGivesDistinctExitCodesAndOneLine) {
 
   r = run("bench --scene pile");
   EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+
+  r = run("bench --scene pile --objects procedural --method highest --views 3 --out " + dir + "/b");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--views must be 1 or 2"), std::string::npos) << r.output;
+
+  r = run("bench --scene pile --objects procedural --method highest --camera top --out " + dir + "/b");
+  EXPECT_EQ(r.status, static_cast<int>(SimErrorCode::kBadInput)) << r.output;
+  EXPECT_NE(r.output.find("unknown camera setup 'top'"), std::string::npos) << r.output;
 }
 
 TEST(SimCli, SceneRenderJudgeRoundTrip) {
