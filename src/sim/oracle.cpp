@@ -353,15 +353,27 @@ OracleGrasp oracleTopGrasp(const SceneObject& object, const GripperParameters& g
   out.height = top - bottom;
   out.depth = std::max(0.0, std::min(params.max_depth, out.height - params.top_margin));
   out.centroid = centroid;
-  out.grasp = topGrasp(Eigen::Vector3d(centroid.x(), centroid.y(), top - out.depth), nd.direction, gripper.max_opening);
   const Eigen::Vector2d side(-nd.direction.y(), nd.direction.x());  // z x closing
-  out.extent_minus = out.extent_plus = out.side_extent = -std::numeric_limits<double>::infinity();
-  for (const auto& p : convexHull2d(footprint)) {
-    const double a = (p - centroid).dot(nd.direction);
-    out.extent_plus = std::max(out.extent_plus, a);
-    out.extent_minus = std::max(out.extent_minus, -a);
-    out.side_extent = std::max(out.side_extent, (p - centroid).dot(side));
+  const std::vector<Eigen::Vector2d> hull = convexHull2d(footprint);
+  auto reaches = [&](const Eigen::Vector2d& centre) {
+    out.extent_minus = out.extent_plus = out.side_extent = -std::numeric_limits<double>::infinity();
+    for (const auto& p : hull) {
+      const double a = (p - centre).dot(nd.direction);
+      out.extent_plus = std::max(out.extent_plus, a);
+      out.extent_minus = std::max(out.extent_minus, -a);
+      out.side_extent = std::max(out.side_extent, (p - centre).dot(side));
+    }
+  };
+  reaches(centroid);
+  // A centroid off the middle of the caliper strip would put a finger on the object: then the
+  // centre moves along the closing axis to the middle of the strip (nowhere else).
+  Eigen::Vector2d centre = centroid;
+  if (std::max(out.extent_minus, out.extent_plus) > gripper.max_opening / 2) {
+    out.centre_shift = (out.extent_plus - out.extent_minus) / 2;
+    centre += out.centre_shift * nd.direction;
+    reaches(centre);
   }
+  out.grasp = topGrasp(Eigen::Vector3d(centre.x(), centre.y(), top - out.depth), nd.direction, gripper.max_opening);
   return out;
 }
 
@@ -538,6 +550,10 @@ std::string oracleJson(const OracleReport& r) {
       jc["narrowest_width"] = c.oracle.narrowest_width;
       jc["height"] = c.oracle.height;
       jc["depth"] = c.oracle.depth;
+      jc["extent_minus"] = c.oracle.extent_minus;
+      jc["extent_plus"] = c.oracle.extent_plus;
+      jc["clearance"] = r.max_opening / 2 - std::max(c.oracle.extent_minus, c.oracle.extent_plus);
+      jc["centre_shift"] = c.oracle.centre_shift;
       jc["grasp"] = graspJson(c.oracle.grasp);
       jc["result"] = c.real.attempted ? toString(c.real.result.outcome) : std::string("not_attempted");
       jc["real"] = trialJson(c.real);

@@ -134,6 +134,33 @@ TEST(OracleGrasp, KnownBoxCentreDepthAndClosing) {
   EXPECT_LT(axisAngle(low.grasp.closing.head<2>(), Eigen::Vector2d::UnitY()), 1e-9);
 }
 
+TEST(OracleGrasp, OffCentreCentroidMovesToTheMiddleOfTheStrip) {
+  // A prism 4 cm high over the right triangle (0, 0), (0.2, 0), (0, 0.075): narrowest across
+  // the hypotenuse, h = 0.2 * 0.075 / sqrt(0.2^2 + 0.075^2) = 7.02 cm. The centroid lies h/3
+  // from the hypotenuse and 2h/3 = 4.68 cm > 4 cm from the far corner, so a finger would land
+  // on the object; the centre moves h/6 towards the corner, leaving h/2 = 3.51 cm on each side.
+  std::vector<Eigen::Vector3d> corners;
+  for (double z : {0.0, 0.04})
+    for (const Eigen::Vector2d& p : {Eigen::Vector2d(0, 0), Eigen::Vector2d(0.2, 0), Eigen::Vector2d(0, 0.075)})
+      corners.emplace_back(p.x(), p.y(), z);
+  SceneObject prism;
+  prism.model = std::make_shared<const ObjectModel>(makeMeshModel("prism", "test", convexHull(corners), 0.1));
+  // Source-mesh point p lands at p + (0.1, 0.2, 0): the pose undoes the model's recentring.
+  prism.pose.translation() = Eigen::Vector3d(0.1, 0.2, 0.0) - prism.model->mesh_offset;
+  const double h = 0.2 * 0.075 / std::hypot(0.2, 0.075);
+  const OracleGrasp g = oracleTopGrasp(prism, generic());
+  EXPECT_TRUE(g.graspable);
+  EXPECT_NEAR(g.narrowest_width, h, 1e-9);
+  EXPECT_NEAR(std::abs(g.centre_shift), h / 6, 1e-6);
+  EXPECT_NEAR(g.extent_minus, h / 2, 1e-6);
+  EXPECT_NEAR(g.extent_plus, h / 2, 1e-6);
+  // The centre is on the line from the right-angle corner to the hypotenuse, h/2 from it.
+  const Eigen::Vector2d n(0.075, 0.2);
+  const Eigen::Vector2d corner(0.1, 0.2);
+  EXPECT_NEAR(std::abs((g.grasp.center.head<2>() - corner).dot(n.normalized())), h / 2, 1e-6);
+  EXPECT_NEAR(g.grasp.center.z(), 0.04 - 0.03, 1e-9);
+}
+
 TEST(OracleGrasp, BoxWiderThanTheOpeningIsUngraspable) {
   const OracleGrasp g = oracleTopGrasp(boxAt(Eigen::Vector3d(0.05, 0.045, 0.03), 0.4, Eigen::Vector2d::Zero()), generic());
   EXPECT_NEAR(g.narrowest_width, 0.09, 1e-9);

@@ -68,12 +68,15 @@ struct OracleGrasp {
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();  ///< [m] horizontal centroid (volume of the collision parts)
   double extent_minus = 0.0, extent_plus = 0.0;  ///< [m] footprint reach from the centre along -/+ closing
   double side_extent = 0.0;            ///< [m] footprint reach from the centre along +(z x closing)
+  double centre_shift = 0.0;           ///< [m] centre moved from the centroid along the closing axis (see oracleTopGrasp)
 };
 
 /// Oracle grasp of @p object as placed: centre over the horizontal centroid of its collision
 /// parts (volume-weighted), closing along narrowestDirection() of the render-mesh vertices
 /// projected on the table, centre depth = min(max_depth, height - top_margin) (>= 0) below
-/// the top, approach straight down, opening = the gripper's maximum.
+/// the top, approach straight down, opening = the gripper's maximum. When the footprint reaches
+/// farther than half the opening from the centroid along the closing axis (a finger would come
+/// down on the object), the centre moves along that axis to the middle of the caliper strip.
 OracleGrasp oracleTopGrasp(const SceneObject& object, const GripperParameters& gripper, const OracleParameters& params = {});
 
 /// One judged grasp of the suite.
