@@ -389,6 +389,54 @@ std::vector<std::shared_ptr<const ObjectModel>> oracleObjects(const std::string&
   return out;
 }
 
+namespace {
+
+struct Judges {
+  const GraspJudge* real;
+  const GraspJudge* strong;
+};
+
+/// The oracle grasp of a settled case and its judged grasps: beside (every case); real,
+/// perturbed, strong and tall neighbour (graspable cases).
+void planCase(OracleCase& c, const Scene& scene, const GripperParameters& gripper, const OracleParameters& params,
+              const Judges& judges, Scene* tall_scene, std::vector<Task>* tasks) {
+  const SceneObject& obj = scene.objects.front();
+  c.oracle = oracleTopGrasp(obj, gripper, params);
+  planBeside(c, params);
+  tasks->push_back({&scene, judges.real, obj.id, &c.beside.trial});
+  if (!c.oracle.graspable) return;
+  c.real.grasp = c.oracle.grasp;
+  tasks->push_back({&scene, judges.real, obj.id, &c.real});
+  c.perturbed.resize(params.perturbations);
+  for (int k = 0; k < params.perturbations; ++k) {
+    Rng rng(mix(c.scene_seed, 100 + static_cast<std::uint64_t>(k)));
+    c.perturbed[k].grasp = perturb(c.oracle.grasp, rng, params);
+  }
+  for (auto& t : c.perturbed) tasks->push_back({&scene, judges.real, obj.id, &t});
+  c.strong.grasp = c.oracle.grasp;
+  tasks->push_back({&scene, judges.strong, obj.id, &c.strong});
+  planTall(c, scene, gripper, tall_scene);
+  if (c.tall.skipped.empty()) tasks->push_back({tall_scene, judges.real, obj.id, &c.tall.trial});
+}
+
+/// Negative oracle "wide box" @p b: a box wider than the opening in every horizontal
+/// direction, upright on the table, grasped by the oracle rule across its narrowest side.
+void planWideBox(int b, const GripperParameters& gripper, const OracleParameters& params, Scene* scene, NegativeTrial* n) {
+  Rng rng(mix(params.seed, 900000 + static_cast<std::uint64_t>(b)));
+  const double narrow = gripper.max_opening + rng.uniform(0.015, 0.04);
+  const Eigen::Vector3d half(narrow / 2, (narrow + rng.uniform(0.0, 0.04)) / 2, rng.uniform(0.02, 0.05));
+  scene->type = SceneType::kSingle;
+  scene->seed = params.seed;
+  scene->objects.push_back(restingBox(0, "wide_box_" + std::to_string(b), half, Eigen::Vector2d::Zero(), rng.uniform(0, M_PI), 0.3));
+  n->kind = "wide_box";
+  n->object = scene->objects[0].model->name;
+  n->expected = GraspOutcome::kApproachCollision;
+  n->expected_partner = "object 0";
+  n->trial.grasp = oracleTopGrasp(scene->objects[0], gripper, params).grasp;
+}
+
+}  // namespace
+
 OracleReport runOracle(const std::vector<std::shared_ptr<const ObjectModel>>& objects, const GripperParameters& gripper,
                        const OracleParameters& params, const JudgeParameters& judge_params) {
   validate(objects, params);
@@ -430,45 +478,14 @@ OracleReport runOracle(const std::vector<std::shared_ptr<const ObjectModel>>& ob
 
   // 2. Oracle grasps and the list of judged grasps.
   std::vector<Task> tasks;
-  for (int i = 0; i < n_cases; ++i) {
-    OracleCase& c = report.cases[i];
-    if (!c.error.empty()) continue;
-    const SceneObject& obj = scenes[i].objects.front();
-    c.oracle = oracleTopGrasp(obj, gripper, params);
-    planBeside(c, params);
-    tasks.push_back({&scenes[i], &real_judge, obj.id, &c.beside.trial});
-    if (!c.oracle.graspable) continue;
-    c.real.grasp = c.oracle.grasp;
-    tasks.push_back({&scenes[i], &real_judge, obj.id, &c.real});
-    c.perturbed.resize(params.perturbations);
-    for (int k = 0; k < params.perturbations; ++k) {
-      Rng rng(mix(c.scene_seed, 100 + static_cast<std::uint64_t>(k)));
-      c.perturbed[k].grasp = perturb(c.oracle.grasp, rng, params);
-    }
-    for (auto& t : c.perturbed) tasks.push_back({&scenes[i], &real_judge, obj.id, &t});
-    c.strong.grasp = c.oracle.grasp;
-    tasks.push_back({&scenes[i], &strong_judge, obj.id, &c.strong});
-    planTall(c, scenes[i], gripper, &tall_scenes[i]);
-    if (c.tall.skipped.empty()) tasks.push_back({&tall_scenes[i], &real_judge, obj.id, &c.tall.trial});
-  }
-  // Boxes wider than the opening in every horizontal direction, grasped across the narrowest side.
+  for (int i = 0; i < n_cases; ++i)
+    if (report.cases[i].error.empty())
+      planCase(report.cases[i], scenes[i], gripper, params, {&real_judge, &strong_judge}, &tall_scenes[i], &tasks);
   std::vector<Scene> box_scenes(params.wide_boxes);
   report.wide_boxes.resize(params.wide_boxes);
   for (int b = 0; b < params.wide_boxes; ++b) {
-    Rng rng(mix(params.seed, 900000 + static_cast<std::uint64_t>(b)));
-    const double narrow = gripper.max_opening + rng.uniform(0.015, 0.04);
-    const Eigen::Vector3d half(narrow / 2, (narrow + rng.uniform(0.0, 0.04)) / 2, rng.uniform(0.02, 0.05));
-    box_scenes[b].type = SceneType::kSingle;
-    box_scenes[b].seed = params.seed;
-    box_scenes[b].objects.push_back(restingBox(0, "wide_box_" + std::to_string(b), half, Eigen::Vector2d::Zero(),
-                                               rng.uniform(0, M_PI), 0.3));
-    NegativeTrial& n = report.wide_boxes[b];
-    n.kind = "wide_box";
-    n.object = box_scenes[b].objects[0].model->name;
-    n.expected = GraspOutcome::kApproachCollision;
-    n.expected_partner = "object 0";
-    n.trial.grasp = oracleTopGrasp(box_scenes[b].objects[0], gripper, params).grasp;
-    tasks.push_back({&box_scenes[b], &real_judge, 0, &n.trial});
+    planWideBox(b, gripper, params, &box_scenes[b], &report.wide_boxes[b]);
+    tasks.push_back({&box_scenes[b], &real_judge, 0, &report.wide_boxes[b].trial});
   }
 
   // 3. Judge everything (in parallel; each task writes only its own trial).
