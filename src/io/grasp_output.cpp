@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 
 namespace haf_grasp {
 namespace {
@@ -13,39 +15,84 @@ Vec3 vecFrom(const nlohmann::json& j) {
   return Vec3(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>());
 }
 
-constexpr int kPx = 6;  // pixels per cell
+using namespace picture;
+
+constexpr double kPi = 3.14159265358979323846;
+const Rgb kInk{30, 30, 30};
+const Rgb kBest{230, 30, 30};
+const Rgb kOther{255, 150, 0};
+
+int lineHeight() { return textHeight(kTextScale) + 4; }
+
+// Greedy word wrap to @p width pixels (a single word wider than that gets its own line).
+std::vector<std::string> wrapText(const std::string& text, int width, int scale) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  std::string word, line;
+  while (in >> word) {
+    const std::string longer = line.empty() ? word : line + " " + word;
+    if (!line.empty() && textWidth(longer, scale) > width) {
+      lines.push_back(line);
+      line = word;
+    } else {
+      line = longer;
+    }
+  }
+  if (!line.empty()) lines.push_back(line);
+  return lines;
+}
+
+std::string fixed(double v, int decimals) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(decimals) << v;
+  return s.str();
+}
+
+std::string degrees(double rad) {
+  const double d = std::round(rad * 180.0 / kPi * 10.0) / 10.0;
+  return fixed(d, d == std::floor(d) ? 0 : 1) + "\u00B0";
+}
+
+Rgb heightGrey(double t, double dim) {
+  const auto v = static_cast<std::uint8_t>(std::lround(dim * (40 + 215 * std::clamp(t, 0.0, 1.0))));
+  return {v, v, v};
+}
 
 struct Panel {
   const WindowGrid& grid;
-  int x_offset;
+  const PanelLayout& box;
+  int grid_y;
   // Pixel of a grasp-frame (scaled) point: columns along +x, rows flipped so +y is up.
   void pixel(double gx, double gy, double& px, double& py) const {
-    px = x_offset + (gx - grid.origin_x) / grid.cell_size * kPx;
-    py = (grid.rows() - (gy - grid.origin_y) / grid.cell_size) * kPx;
+    px = box.grid_x + (gx - grid.origin_x) / grid.cell_size * box.cell_px;
+    py = grid_y + (grid.rows() - (gy - grid.origin_y) / grid.cell_size) * box.cell_px;
   }
   void pixelOfTable(const Vec3& p, double& px, double& py) const {
     const Vec3 g = grid.table_from_grasp.inverse() * p;
     pixel(g.x() * grid.scale_x, g.y(), px, py);
   }
+  int cellX(int c) const { return box.grid_x + static_cast<int>(std::floor(c * box.cell_px)); }
+  int cellY(int row_from_top) const { return grid_y + static_cast<int>(std::floor(row_from_top * box.cell_px)); }
   void drawHeights(RgbImage& img, double zmax, double dim) const {
     for (int r = 0; r < grid.rows(); ++r)
       for (int c = 0; c < grid.cols(); ++c) {
-        const double t = std::clamp(grid.heights(r, c) / zmax, 0.0, 1.0);
-        const auto v = static_cast<std::uint8_t>(std::lround(dim * (40 + 215 * t)));
-        const int y0 = (grid.rows() - 1 - r) * kPx;
-        img.fillRect(x_offset + c * kPx, y0, x_offset + (c + 1) * kPx - 1, y0 + kPx - 1, {v, v, v});
+        const int top = grid.rows() - 1 - r;
+        img.fillRect(cellX(c), cellY(top), cellX(c + 1) - 1, cellY(top + 1) - 1,
+                     heightGrey(grid.heights(r, c) / zmax, dim));
       }
   }
-  void drawCorners(RgbImage& img, const IndicatorGrid& values, double vmax, bool binary) const {
+  // Values > 0 at the grid corners (window centres) as cell-sized squares on the ramp.
+  void drawCorners(RgbImage& img, const IndicatorGrid& values, double vmax) const {
+    const double half = 0.5 * box.cell_px;
     for (int r = 0; r < values.rows(); ++r)
       for (int c = 0; c < values.cols(); ++c) {
         const float v = values(r, c);
-        if (!std::isfinite(v) || (binary ? v <= 0.0f : v <= 0.0f)) continue;
+        if (!std::isfinite(v) || v <= 0.0f) continue;
         double px, py;
         pixel(grid.origin_x + c * grid.cell_size, grid.origin_y + r * grid.cell_size, px, py);
-        const Rgb col = binary ? Rgb{60, 200, 60} : colourRamp(v / vmax);
-        img.fillRect(static_cast<int>(px) - kPx / 2, static_cast<int>(py) - kPx / 2,
-                     static_cast<int>(px) + kPx / 2 - 1, static_cast<int>(py) + kPx / 2 - 1, col);
+        img.fillRect(static_cast<int>(std::lround(px - half)), static_cast<int>(std::lround(py - half)),
+                     static_cast<int>(std::lround(px + half)) - 1,
+                     static_cast<int>(std::lround(py + half)) - 1, colourRamp(v / vmax));
       }
   }
   void drawGrasp(RgbImage& img, const Grasp& g_table, Rgb col) const {
@@ -60,6 +107,69 @@ struct Panel {
     img.disc(cx, cy, 2.5, col);
   }
 };
+
+// What a panel's colour bar shows: the colour of t in [0, 1], the value at t = 1 and the unit.
+struct ColourScale {
+  Rgb (*colour)(double t);
+  double vmax;
+  int decimals;
+  std::string unit;
+};
+
+Rgb greyOfT(double t) { return heightGrey(t, 1.0); }
+
+void drawTitle(RgbImage& img, const PictureLayout& layout, const PanelLayout& box) {
+  int y = layout.title_y;
+  for (const std::string& line : box.title_lines) {
+    img.text(box.x + (box.width - textWidth(line, kTextScale)) / 2, y, line, kInk, kTextScale);
+    y += lineHeight();
+  }
+}
+
+// The bar spans the panel; below it "0" on the left, the maximum on the right and the unit in
+// the middle (at half size when it does not fit between them).
+void drawColourBar(RgbImage& img, const PictureLayout& layout, const PanelLayout& box,
+                   const ColourScale& scale) {
+  const int x0 = box.x, x1 = box.x + box.width - 1, y0 = layout.colour_bar_y;
+  for (int x = x0; x <= x1; ++x)
+    img.fillRect(x, y0, x, y0 + kColourBarHeight - 1, scale.colour(double(x - x0) / std::max(1, x1 - x0)));
+  const Rgb frame{90, 90, 90};
+  img.fillRect(x0, y0, x1, y0, frame);
+  img.fillRect(x0, y0 + kColourBarHeight - 1, x1, y0 + kColourBarHeight - 1, frame);
+  img.fillRect(x0, y0, x0, y0 + kColourBarHeight - 1, frame);
+  img.fillRect(x1, y0, x1, y0 + kColourBarHeight - 1, frame);
+  const std::string lo = "0", hi = fixed(scale.vmax, scale.decimals);
+  const int y = layout.label_y;
+  img.text(x0, y, lo, kInk, kTextScale);
+  const int hi_x = x1 + 1 - textWidth(hi, kTextScale);
+  img.text(hi_x, y, hi, kInk, kTextScale);
+  const int room = hi_x - (x0 + textWidth(lo, kTextScale)) - 2 * kGap;
+  const int unit_scale = textWidth(scale.unit, kTextScale) <= room ? kTextScale : 1;
+  img.text((x0 + x1 + 1 - textWidth(scale.unit, unit_scale)) / 2,
+           y + (textHeight(kTextScale) - textHeight(unit_scale)) / 2, scale.unit, kInk, unit_scale);
+}
+
+// A black bar 10 cm long at the grid's scale (along its x axis), with its label to the right.
+void drawScaleBar(RgbImage& img, const PictureLayout& layout, const PanelLayout& box,
+                  const WindowGrid& grid) {
+  const std::string label = grid.scale_x == 1.0 ? "10 cm" : "10 cm (x scaled)";
+  const int max_len = box.width - textWidth(label, kTextScale) - kGap;
+  const int len = std::min(max_len, static_cast<int>(std::lround(
+                                        kScaleBarLength * grid.scale_x / grid.cell_size * box.cell_px)));
+  const int y = layout.scale_bar_y + (textHeight(kTextScale) - kScaleBarHeight) / 2 - kTextScale;
+  img.fillRect(box.x, y, box.x + len - 1, y + kScaleBarHeight - 1, kInk);
+  img.fillRect(box.x, y - 3, box.x + 1, y + kScaleBarHeight + 2, kInk);  // end ticks
+  img.fillRect(box.x + len - 2, y - 3, box.x + len - 1, y + kScaleBarHeight + 2, kInk);
+  img.text(box.x + len + kGap, layout.scale_bar_y, label, kInk, kTextScale);
+}
+
+double maxPositive(const IndicatorGrid& g) {
+  double m = 0.0;
+  for (int r = 0; r < g.rows(); ++r)
+    for (int c = 0; c < g.cols(); ++c)
+      if (std::isfinite(g(r, c))) m = std::max(m, static_cast<double>(g(r, c)));
+  return m;
+}
 
 }  // namespace
 
@@ -103,33 +213,90 @@ nlohmann::json toJson(const DetectionResult& r) {
   return out;
 }
 
-void writeGraspPicture(const std::string& path, const GraspDetector& detector,
-                       const pcl::PointCloud<pcl::PointXYZ>& cloud, const DetectionResult& result) {
+PictureLayout layoutPanels(const std::vector<PanelSpec>& specs) {
+  PictureLayout layout;
+  int max_rows = 1;
+  for (const PanelSpec& s : specs) max_rows = std::max(max_rows, s.rows);
+  layout.grid_height = std::max(kMinGridHeight, max_rows * kCellPx);
+  int x = kBorder;
+  std::size_t lines = 1;
+  for (const PanelSpec& s : specs) {
+    PanelLayout p;
+    p.cell_px = static_cast<double>(layout.grid_height) / std::max(1, s.rows);
+    p.grid_width = std::max(1, static_cast<int>(std::lround(s.cols * p.cell_px)));
+    p.width = std::max(p.grid_width, kMinPanelWidth);
+    p.x = x;
+    p.grid_x = x + (p.width - p.grid_width) / 2;
+    p.title_lines = wrapText(s.title, p.width, kTextScale);
+    lines = std::max(lines, p.title_lines.size());
+    x += p.width + kPanelGap;
+    layout.panels.push_back(std::move(p));
+  }
+  layout.width = specs.empty() ? 2 * kBorder : x - kPanelGap + kBorder;
+  layout.title_y = kBorder;
+  layout.title_height = static_cast<int>(lines) * lineHeight() - (lineHeight() - textHeight(kTextScale));
+  layout.grid_y = layout.title_y + layout.title_height + kGap;
+  layout.colour_bar_y = layout.grid_y + layout.grid_height + kGap;
+  layout.label_y = layout.colour_bar_y + kColourBarHeight + kGap / 2;
+  layout.scale_bar_y = layout.label_y + textHeight(kTextScale) + kGap;
+  layout.height = layout.scale_bar_y + textHeight(kTextScale) + kBorder;
+  return layout;
+}
+
+std::array<std::string, 3> pictureTitles(const DetectionResult& result) {
+  const Hypothesis& h = result.best_hypothesis;
+  std::string where = "at roll " + degrees(h.roll);
+  if (h.tilt != 0.0) where += ", tilt " + degrees(h.tilt);
+  if (h.width_fraction != 1.0) where += ", opening " + fixed(100.0 * h.width_fraction, 0) + "%";
+  const std::size_t k = result.grasps.size();
+  const std::string first = k == 0 ? "height grid (no grasp found)"
+                            : k == 1 ? "height grid with the top grasp"
+                                     : "height grid with top-" + std::to_string(k) + " grasps (red = best)";
+  return {first, "SVM indicator " + where, "weighted evaluation " + where};
+}
+
+RgbImage renderGraspPicture(const GraspDetector& detector, const pcl::PointCloud<pcl::PointXYZ>& cloud,
+                            const DetectionResult& result) {
   const HypothesisGrids top = detector.evaluate(cloud, Hypothesis{0.0, 0.0, 1.0});
   const HypothesisGrids best = detector.evaluate(cloud, result.best_hypothesis);
-  const double zmax = std::max(0.02, static_cast<double>(top.grid.heights.maxCoeff()));
-  const int gap = 12;
-  const int w1 = top.grid.cols() * kPx, w2 = best.grid.cols() * kPx;
-  const int h = std::max(top.grid.rows(), best.grid.rows()) * kPx;
-  RgbImage img(w1 + 2 * w2 + 2 * gap, h, {255, 255, 255});
+  const auto titles = pictureTitles(result);
+  const PictureLayout layout = layoutPanels({{top.grid.rows(), top.grid.cols(), titles[0]},
+                                             {best.grid.rows(), best.grid.cols(), titles[1]},
+                                             {best.grid.rows(), best.grid.cols(), titles[2]}});
+  RgbImage img(layout.width, layout.height, {255, 255, 255});
+  const Panel p1{top.grid, layout.panels[0], layout.grid_y}, p2{best.grid, layout.panels[1], layout.grid_y},
+      p3{best.grid, layout.panels[2], layout.grid_y};
 
-  const Panel p1{top.grid, 0}, p2{best.grid, w1 + gap}, p3{best.grid, w1 + 2 * gap + w2};
+  const double zmax = std::max(0.02, static_cast<double>(top.grid.heights.maxCoeff()));
   p1.drawHeights(img, zmax, 1.0);
   for (std::size_t k = result.grasps.size(); k-- > 0;)
-    p1.drawGrasp(img, transformed(result.grasps[k], result.table_from_input),
-                 k == 0 ? Rgb{230, 30, 30} : Rgb{255, 150, 0});
-
+    p1.drawGrasp(img, transformed(result.grasps[k], result.table_from_input), k == 0 ? kBest : kOther);
+  const double dmax = std::max(1e-3, maxPositive(best.decision));
   p2.drawHeights(img, zmax, 0.5);
-  p2.drawCorners(img, best.decision, 1.0, true);
+  p2.drawCorners(img, best.decision, dmax);
+  const double vmax = std::max(1.0, maxPositive(best.evaluation));
   p3.drawHeights(img, zmax, 0.35);
-  const double vmax = std::max(1.0f, best.evaluation.maxCoeff());
-  p3.drawCorners(img, best.evaluation, vmax, false);
+  p3.drawCorners(img, best.evaluation, vmax);
   if (!result.grasps.empty()) {
     const Grasp g = transformed(result.grasps[0], result.table_from_input);
-    p2.drawGrasp(img, g, {230, 30, 30});
-    p3.drawGrasp(img, g, {230, 30, 30});
+    p2.drawGrasp(img, g, kBest);
+    p3.drawGrasp(img, g, kBest);
   }
-  img.writePng(path);
+  const ColourScale scales[3] = {{&greyOfT, 100.0 * zmax, 1, "cm above table"},
+                                 {&colourRamp, dmax, 2, "SVM score (> 0: graspable)"},
+                                 {&colourRamp, vmax, 0, "eq. 5 score"}};
+  const Panel* panels[3] = {&p1, &p2, &p3};
+  for (int i = 0; i < 3; ++i) {
+    drawTitle(img, layout, layout.panels[i]);
+    drawColourBar(img, layout, layout.panels[i], scales[i]);
+    drawScaleBar(img, layout, layout.panels[i], panels[i]->grid);
+  }
+  return img;
+}
+
+void writeGraspPicture(const std::string& path, const GraspDetector& detector,
+                       const pcl::PointCloud<pcl::PointXYZ>& cloud, const DetectionResult& result) {
+  renderGraspPicture(detector, cloud, result).writePng(path);
 }
 
 }  // namespace haf_grasp
