@@ -64,14 +64,14 @@ struct Panel {
   int grid_y;
   // Pixel of a grasp-frame (scaled) point: columns along +x, rows flipped so +y is up.
   void pixel(double gx, double gy, double& px, double& py) const {
-    px = box.grid_x + (gx - grid.origin_x) / grid.cell_size * box.cell_px;
+    px = box.grid_x + (gx - grid.origin_x) / grid.cell_size * box.cell_px_x;
     py = grid_y + (grid.rows() - (gy - grid.origin_y) / grid.cell_size) * box.cell_px;
   }
   void pixelOfTable(const Vec3& p, double& px, double& py) const {
     const Vec3 g = grid.table_from_grasp.inverse() * p;
     pixel(g.x() * grid.scale_x, g.y(), px, py);
   }
-  int cellX(int c) const { return box.grid_x + static_cast<int>(std::floor(c * box.cell_px)); }
+  int cellX(int c) const { return box.grid_x + static_cast<int>(std::floor(c * box.cell_px_x)); }
   int cellY(int row_from_top) const { return grid_y + static_cast<int>(std::floor(row_from_top * box.cell_px)); }
   void drawHeights(RgbImage& img, double zmax, double dim) const {
     for (int r = 0; r < grid.rows(); ++r)
@@ -83,16 +83,16 @@ struct Panel {
   }
   // Values > 0 at the grid corners (window centres) as cell-sized squares on the ramp.
   void drawCorners(RgbImage& img, const IndicatorGrid& values, double vmax) const {
-    const double half = 0.5 * box.cell_px;
+    const double hx = 0.5 * box.cell_px_x, hy = 0.5 * box.cell_px;
     for (int r = 0; r < values.rows(); ++r)
       for (int c = 0; c < values.cols(); ++c) {
         const float v = values(r, c);
         if (!std::isfinite(v) || v <= 0.0f) continue;
         double px, py;
         pixel(grid.origin_x + c * grid.cell_size, grid.origin_y + r * grid.cell_size, px, py);
-        img.fillRect(static_cast<int>(std::lround(px - half)), static_cast<int>(std::lround(py - half)),
-                     static_cast<int>(std::lround(px + half)) - 1,
-                     static_cast<int>(std::lround(py + half)) - 1, colourRamp(v / vmax));
+        img.fillRect(static_cast<int>(std::lround(px - hx)), static_cast<int>(std::lround(py - hy)),
+                     std::max(static_cast<int>(std::lround(px - hx)), static_cast<int>(std::lround(px + hx)) - 1),
+                     static_cast<int>(std::lround(py + hy)) - 1, colourRamp(v / vmax));
       }
   }
   void drawGrasp(RgbImage& img, const Grasp& g_table, Rgb col) const {
@@ -143,24 +143,63 @@ void drawColourBar(RgbImage& img, const PictureLayout& layout, const PanelLayout
   img.text(x0, y, lo, kInk, kTextScale);
   const int hi_x = x1 + 1 - textWidth(hi, kTextScale);
   img.text(hi_x, y, hi, kInk, kTextScale);
-  const int room = hi_x - (x0 + textWidth(lo, kTextScale)) - 2 * kGap;
+  const int lo_end = x0 + textWidth(lo, kTextScale);
+  const int room = hi_x - lo_end - 2 * kGap;
   const int unit_scale = textWidth(scale.unit, kTextScale) <= room ? kTextScale : 1;
-  img.text((x0 + x1 + 1 - textWidth(scale.unit, unit_scale)) / 2,
+  img.text(lo_end + (hi_x - lo_end - textWidth(scale.unit, unit_scale)) / 2,
            y + (textHeight(kTextScale) - textHeight(unit_scale)) / 2, scale.unit, kInk, unit_scale);
 }
 
-// A black bar 10 cm long at the grid's scale (along its x axis), with its label to the right.
+const char* const kScaleLabel = "10 cm";
+
+int scaleBarLength(const PanelLayout& box, double cell_size) {
+  const int max_len = box.width - textWidth(kScaleLabel, kTextScale) - 2 * kGap;
+  return std::min(max_len, static_cast<int>(std::lround(kScaleBarLength / cell_size * box.cell_px)));
+}
+
+// A black bar 10 cm long at the panel's scale, with its label to the right.
 void drawScaleBar(RgbImage& img, const PictureLayout& layout, const PanelLayout& box,
                   const WindowGrid& grid) {
-  const std::string label = grid.scale_x == 1.0 ? "10 cm" : "10 cm (x scaled)";
-  const int max_len = box.width - textWidth(label, kTextScale) - kGap;
-  const int len = std::min(max_len, static_cast<int>(std::lround(
-                                        kScaleBarLength * grid.scale_x / grid.cell_size * box.cell_px)));
+  const std::string label = kScaleLabel;
+  const int len = scaleBarLength(box, grid.cell_size);
   const int y = layout.scale_bar_y + (textHeight(kTextScale) - kScaleBarHeight) / 2 - kTextScale;
   img.fillRect(box.x, y, box.x + len - 1, y + kScaleBarHeight - 1, kInk);
   img.fillRect(box.x, y - 3, box.x + 1, y + kScaleBarHeight + 2, kInk);  // end ticks
   img.fillRect(box.x + len - 2, y - 3, box.x + len - 1, y + kScaleBarHeight + 2, kInk);
-  img.text(box.x + len + kGap, layout.scale_bar_y, label, kInk, kTextScale);
+  img.text(box.x + len + 2 * kGap, layout.scale_bar_y, label, kInk, kTextScale);
+}
+
+std::vector<std::pair<std::string, Rgb>> legendItems(bool others) {
+  std::vector<std::pair<std::string, Rgb>> items{{"best", kBest}};
+  if (others) items.emplace_back("others", kOther);
+  return items;
+}
+
+constexpr int kLegendDot = 5;  // [px] radius
+
+int legendWidth(bool others) {
+  int width = 0;
+  for (const auto& item : legendItems(others))
+    width += 2 * kLegendDot + kGap / 2 + textWidth(item.first, kTextScale) + 2 * kGap;
+  return width - 2 * kGap;
+}
+
+// Whether the legend fits right of the scale bar in the first panel.
+bool legendFits(const PanelLayout& box, double cell_size, bool others) {
+  const int used = scaleBarLength(box, cell_size) + 2 * kGap + textWidth(kScaleLabel, kTextScale);
+  return used + 2 * kGap + legendWidth(others) <= box.width;
+}
+
+// "(red dot) best  (orange dot) others" at the right end of the scale bar row.
+void drawGraspLegend(RgbImage& img, const PictureLayout& layout, const PanelLayout& box, bool others) {
+  const int y = layout.scale_bar_y;
+  int x = box.x + box.width - legendWidth(others);
+  for (const auto& [label, colour] : legendItems(others)) {
+    img.disc(x + kLegendDot, y + textHeight(kTextScale) / 2 - kTextScale, kLegendDot, colour);
+    x += 2 * kLegendDot + kGap / 2;
+    img.text(x, y, label, kInk, kTextScale);
+    x += textWidth(label, kTextScale) + 2 * kGap;
+  }
 }
 
 double maxPositive(const IndicatorGrid& g) {
@@ -223,7 +262,8 @@ PictureLayout layoutPanels(const std::vector<PanelSpec>& specs) {
   for (const PanelSpec& s : specs) {
     PanelLayout p;
     p.cell_px = static_cast<double>(layout.grid_height) / std::max(1, s.rows);
-    p.grid_width = std::max(1, static_cast<int>(std::lround(s.cols * p.cell_px)));
+    p.cell_px_x = p.cell_px / (s.x_scale > 0 ? s.x_scale : 1.0);
+    p.grid_width = std::max(1, static_cast<int>(std::lround(s.cols * p.cell_px_x)));
     p.width = std::max(p.grid_width, kMinPanelWidth);
     p.x = x;
     p.grid_x = x + (p.width - p.grid_width) / 2;
@@ -251,18 +291,34 @@ std::array<std::string, 3> pictureTitles(const DetectionResult& result) {
   const std::size_t k = result.grasps.size();
   const std::string first = k == 0 ? "height grid (no grasp found)"
                             : k == 1 ? "height grid with the top grasp"
-                                     : "height grid with top-" + std::to_string(k) + " grasps (red = best)";
+                                     : "height grid with top-" + std::to_string(k) + " grasps";
   return {first, "SVM indicator " + where, "weighted evaluation " + where};
+}
+
+PictureLayout graspPictureLayout(const WindowGrid& top, const WindowGrid& best, const DetectionResult& result) {
+  auto titles = pictureTitles(result);
+  auto lay = [&] {
+    return layoutPanels({{top.rows(), top.cols(), titles[0], top.scale_x},
+                         {best.rows(), best.cols(), titles[1], best.scale_x},
+                         {best.rows(), best.cols(), titles[2], best.scale_x}});
+  };
+  PictureLayout layout = lay();
+  if (result.grasps.empty()) return layout;
+  const bool others = result.grasps.size() > 1;
+  layout.legend_in_footer = legendFits(layout.panels[0], top.cell_size, others);
+  if (!layout.legend_in_footer) {  // narrow first panel: the legend goes into its title
+    titles[0] += others ? " (red = best)" : " (red)";
+    layout = lay();
+  }
+  return layout;
 }
 
 RgbImage renderGraspPicture(const GraspDetector& detector, const pcl::PointCloud<pcl::PointXYZ>& cloud,
                             const DetectionResult& result) {
   const HypothesisGrids top = detector.evaluate(cloud, Hypothesis{0.0, 0.0, 1.0});
   const HypothesisGrids best = detector.evaluate(cloud, result.best_hypothesis);
-  const auto titles = pictureTitles(result);
-  const PictureLayout layout = layoutPanels({{top.grid.rows(), top.grid.cols(), titles[0]},
-                                             {best.grid.rows(), best.grid.cols(), titles[1]},
-                                             {best.grid.rows(), best.grid.cols(), titles[2]}});
+  const PictureLayout layout = graspPictureLayout(top.grid, best.grid, result);
+  const bool others = result.grasps.size() > 1;
   RgbImage img(layout.width, layout.height, {255, 255, 255});
   const Panel p1{top.grid, layout.panels[0], layout.grid_y}, p2{best.grid, layout.panels[1], layout.grid_y},
       p3{best.grid, layout.panels[2], layout.grid_y};
@@ -283,7 +339,7 @@ RgbImage renderGraspPicture(const GraspDetector& detector, const pcl::PointCloud
     p3.drawGrasp(img, g, kBest);
   }
   const ColourScale scales[3] = {{&greyOfT, 100.0 * zmax, 1, "cm above table"},
-                                 {&colourRamp, dmax, 2, "SVM score (> 0: graspable)"},
+                                 {&colourRamp, dmax, 2, "graspable: SVM score"},
                                  {&colourRamp, vmax, 0, "eq. 5 score"}};
   const Panel* panels[3] = {&p1, &p2, &p3};
   for (int i = 0; i < 3; ++i) {
@@ -291,6 +347,7 @@ RgbImage renderGraspPicture(const GraspDetector& detector, const pcl::PointCloud
     drawColourBar(img, layout, layout.panels[i], scales[i]);
     drawScaleBar(img, layout, layout.panels[i], panels[i]->grid);
   }
+  if (layout.legend_in_footer) drawGraspLegend(img, layout, layout.panels[0], others);
   return img;
 }
 

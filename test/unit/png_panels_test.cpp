@@ -94,6 +94,13 @@ TEST(PanelLayout, GridsShareOneHeightAndOnlyTheFixedBordersStayEmpty) {
   EXPECT_EQ(l.height, l.scale_bar_y + line + pic::kBorder);
 }
 
+TEST(PanelLayout, StretchedGridsAreDrawnInTheSceneProportions) {
+  // a grid of opening fraction 1/2 has twice the columns for the same width in metres
+  const PictureLayout l = layoutPanels({{60, 60, "a", 1.0}, {60, 120, "b", 2.0}});
+  EXPECT_EQ(l.panels[0].grid_width, l.panels[1].grid_width);
+  EXPECT_NEAR(l.panels[1].cell_px_x, 0.5 * l.panels[1].cell_px, 1e-12);
+}
+
 TEST(PanelLayout, SmallGridsAreEnlargedAndNarrowOnesCentred) {
   const PictureLayout l = layoutPanels({{20, 10, "a"}, {30, 30, "b"}});
   EXPECT_EQ(l.grid_height, picture::kMinGridHeight);
@@ -108,7 +115,7 @@ TEST(PictureTitles, NameThePanelAndTheRoll) {
   r.grasps.resize(3);
   r.best_hypothesis = {75.0 * kPi / 180.0, 0.0, 1.0};
   auto t = pictureTitles(r);
-  EXPECT_EQ(t[0], "height grid with top-3 grasps (red = best)");
+  EXPECT_EQ(t[0], "height grid with top-3 grasps");
   EXPECT_EQ(t[1], "SVM indicator at roll 75\u00B0");
   EXPECT_EQ(t[2], "weighted evaluation at roll 75\u00B0");
   r.best_hypothesis = {345.0 * kPi / 180.0, 20.0 * kPi / 180.0, 0.5};
@@ -154,10 +161,17 @@ TEST(GraspPicture, PngHasTheLayoutSizeAndNoEmptyArea) {
 
   const HypothesisGrids top = det.evaluate(cloud, Hypothesis{});
   const HypothesisGrids best = det.evaluate(cloud, r.best_hypothesis);
+  const PictureLayout l = graspPictureLayout(top.grid, best.grid, r);
+  // the box scene's first panel is narrow: the legend moves into its title
+  EXPECT_FALSE(l.legend_in_footer);
+  std::string title;
+  for (const auto& line : l.panels[0].title_lines) title += (title.empty() ? "" : " ") + line;
+  EXPECT_EQ(title, "height grid with top-" + std::to_string(r.grasps.size()) + " grasps (red = best)");
   const auto titles = pictureTitles(r);
-  const PictureLayout l = layoutPanels({{top.grid.rows(), top.grid.cols(), titles[0]},
-                                        {best.grid.rows(), best.grid.cols(), titles[1]},
-                                        {best.grid.rows(), best.grid.cols(), titles[2]}});
+  const PictureLayout plain = layoutPanels({{top.grid.rows(), top.grid.cols(), titles[0], top.grid.scale_x},
+                                            {best.grid.rows(), best.grid.cols(), titles[1], best.grid.scale_x},
+                                            {best.grid.rows(), best.grid.cols(), titles[2], best.grid.scale_x}});
+  EXPECT_EQ(plain.width, l.width);
   EXPECT_EQ(img.width(), l.width);
   EXPECT_EQ(img.height(), l.height);
 

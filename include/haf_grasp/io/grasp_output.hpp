@@ -26,7 +26,7 @@ Grasp graspFromJson(const nlohmann::json& j);
 /// on one line and nothing but the fixed borders and gaps stays white.
 namespace picture {
 constexpr int kBorder = 8;            ///< [px] white frame around the picture
-constexpr int kPanelGap = 16;         ///< [px] between two panels
+constexpr int kPanelGap = 24;         ///< [px] between two panels
 constexpr int kGap = 6;               ///< [px] between the rows of one panel
 constexpr int kTextScale = 2;         ///< font pixel size of titles and labels
 constexpr int kMinGridHeight = 360;   ///< [px] small grids are enlarged to this
@@ -41,12 +41,16 @@ constexpr double kScaleBarLength = 0.10;  ///< [m]
 struct PanelSpec {
   int rows = 0, cols = 0;
   std::string title;
+  /// WindowGrid::scale_x: grid x is stretched by it (1 / opening fraction); the panel draws the
+  /// cells 1 / x_scale as wide as tall, so that the picture keeps the scene's proportions.
+  double x_scale = 1.0;
 };
 
 struct PanelLayout {
   int x = 0, width = 0;                  ///< the panel's column
   int grid_x = 0, grid_width = 0;        ///< the grid raster (grid_y and grid_height are shared)
-  double cell_px = 0.0;                  ///< pixels per grid cell
+  double cell_px = 0.0;                  ///< pixels per grid cell, vertically
+  double cell_px_x = 0.0;                ///< pixels per grid cell, horizontally (cell_px / x_scale)
   std::vector<std::string> title_lines;  ///< the title wrapped to the panel width
 };
 
@@ -56,14 +60,22 @@ struct PictureLayout {
   int grid_y = 0, grid_height = 0;
   int colour_bar_y = 0, label_y = 0, scale_bar_y = 0;
   std::vector<PanelLayout> panels;
+  /// The grasp colours' legend sits right of the first panel's scale bar (else, when that is
+  /// too narrow, its title ends with "(red = best)").
+  bool legend_in_footer = false;
 };
 
 /// Lays out @p panels side by side (constants in haf_grasp::picture).
 PictureLayout layoutPanels(const std::vector<PanelSpec>& panels);
 
-/// The three titles: "height grid with top-K grasps (red = best)", "SVM indicator at roll X°"
+/// The three titles: "height grid with top-K grasps", "SVM indicator at roll X°"
 /// and "weighted evaluation at roll X°" (plus tilt and opening when they are not 0 and 1).
 std::array<std::string, 3> pictureTitles(const DetectionResult& result);
+
+/// The layout renderGraspPicture() uses for these grids: layoutPanels() of the three panels
+/// with pictureTitles(), the legend beside the first scale bar or in the first title.
+PictureLayout graspPictureLayout(const WindowGrid& top, const WindowGrid& best,
+                                 const DetectionResult& result);
 
 /// Draws the picture: (1) the height grid seen from above (table frame) with the top grasps
 /// (closing line between the fingers, centre dot; best in red); (2) the SVM indicator (decision
