@@ -31,7 +31,9 @@ py::array_t<double, py::array::c_style | py::array::forcecast> floatArray(const 
                                                                           const std::string& what) {
   try {
     const py::array a = py::module_::import("numpy").attr("asarray")(obj, "float64");
-    return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+    auto f = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+    if (!f) throw py::error_already_set();
+    return f;
   } catch (const py::error_already_set& e) {
     throw py::value_error(what + ": expected numbers (" + std::string(e.what()) + ")");
   }
@@ -56,6 +58,7 @@ pcl::PointCloud<pcl::PointXYZ> cloudFromArray(const py::handle& points, const st
                           shapeOf(a));
   requireFloat(a, what);
   const auto f = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
+  if (!f) throw py::error_already_set();
   const auto v = f.unchecked<2>();
   pcl::PointCloud<pcl::PointXYZ> cloud;
   cloud.resize(static_cast<std::size_t>(v.shape(0)));
