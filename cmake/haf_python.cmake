@@ -18,11 +18,15 @@ set(haf_python_sources src/python/module.cpp src/python/conversions.cpp
 if(TARGET haf_grasp_planning)
   list(APPEND haf_python_sources src/python/planner_bindings.cpp)
 endif()
-pybind11_add_module(haf_grasp_python MODULE ${haf_python_sources})
+# NO_EXTRAS: no link-time optimisation (its serial LTRANS step is slow on two cores; the
+# module is a thin layer over the libraries, which are not LTO-built either).
+pybind11_add_module(haf_grasp_python MODULE NO_EXTRAS ${haf_python_sources})
 set_target_properties(haf_grasp_python PROPERTIES
   OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${HAF_PYTHON_PACKAGE_DIR})
-target_compile_options(haf_grasp_python PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/cmake/ros_free_guard.hpp)
+# -Wno-maybe-uninitialized: GCC 12 false positive inside pybind11's Eigen caster (eigen/matrix.h).
+target_compile_options(haf_grasp_python PRIVATE -include ${CMAKE_CURRENT_SOURCE_DIR}/cmake/ros_free_guard.hpp
+  -Wno-maybe-uninitialized)
 target_compile_definitions(haf_grasp_python PRIVATE
   HAF_GRASP_VERSION="${PROJECT_VERSION}"
   HAF_GRASP_DEFAULT_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/model")

@@ -72,7 +72,9 @@ struct Panel {
     pixel(g.x() * grid.scale_x, g.y(), px, py);
   }
   int cellX(int c) const { return box.grid_x + static_cast<int>(std::floor(c * box.cell_px_x)); }
-  int cellY(int row_from_top) const { return grid_y + static_cast<int>(std::floor(row_from_top * box.cell_px)); }
+  int cellY(int row_from_top) const {
+    return grid_y + static_cast<int>(std::floor(row_from_top * box.cell_px));
+  }
   void drawHeights(RgbImage& img, double zmax, double dim) const {
     for (int r = 0; r < grid.rows(); ++r)
       for (int c = 0; c < grid.cols(); ++c) {
@@ -91,7 +93,8 @@ struct Panel {
         double px, py;
         pixel(grid.origin_x + c * grid.cell_size, grid.origin_y + r * grid.cell_size, px, py);
         img.fillRect(static_cast<int>(std::lround(px - hx)), static_cast<int>(std::lround(py - hy)),
-                     std::max(static_cast<int>(std::lround(px - hx)), static_cast<int>(std::lround(px + hx)) - 1),
+                     std::max(static_cast<int>(std::lround(px - hx)),
+                              static_cast<int>(std::lround(px + hx)) - 1),
                      static_cast<int>(std::lround(py + hy)) - 1, colourRamp(v / vmax));
       }
   }
@@ -132,7 +135,8 @@ void drawColourBar(RgbImage& img, const PictureLayout& layout, const PanelLayout
                    const ColourScale& scale) {
   const int x0 = box.x, x1 = box.x + box.width - 1, y0 = layout.colour_bar_y;
   for (int x = x0; x <= x1; ++x)
-    img.fillRect(x, y0, x, y0 + kColourBarHeight - 1, scale.colour(double(x - x0) / std::max(1, x1 - x0)));
+    img.fillRect(x, y0, x, y0 + kColourBarHeight - 1,
+                 scale.colour(double(x - x0) / std::max(1, x1 - x0)));
   const Rgb frame{90, 90, 90};
   img.fillRect(x0, y0, x1, y0, frame);
   img.fillRect(x0, y0 + kColourBarHeight - 1, x1, y0 + kColourBarHeight - 1, frame);
@@ -154,7 +158,8 @@ const char* const kScaleLabel = "10 cm";
 
 int scaleBarLength(const PanelLayout& box, double cell_size) {
   const int max_len = box.width - textWidth(kScaleLabel, kTextScale) - 2 * kGap;
-  return std::min(max_len, static_cast<int>(std::lround(kScaleBarLength / cell_size * box.cell_px)));
+  return std::min(max_len,
+                  static_cast<int>(std::lround(kScaleBarLength / cell_size * box.cell_px)));
 }
 
 // A black bar 10 cm long at the panel's scale, with its label to the right.
@@ -191,7 +196,8 @@ bool legendFits(const PanelLayout& box, double cell_size, bool others) {
 }
 
 // "(red dot) best  (orange dot) others" at the right end of the scale bar row.
-void drawGraspLegend(RgbImage& img, const PictureLayout& layout, const PanelLayout& box, bool others) {
+void drawGraspLegend(RgbImage& img, const PictureLayout& layout, const PanelLayout& box,
+                     bool others) {
   const int y = layout.scale_bar_y;
   int x = box.x + box.width - legendWidth(others);
   for (const auto& [label, colour] : legendItems(others)) {
@@ -274,7 +280,8 @@ PictureLayout layoutPanels(const std::vector<PanelSpec>& specs) {
   }
   layout.width = specs.empty() ? 2 * kBorder : x - kPanelGap + kBorder;
   layout.title_y = kBorder;
-  layout.title_height = static_cast<int>(lines) * lineHeight() - (lineHeight() - textHeight(kTextScale));
+  layout.title_height =
+      static_cast<int>(lines) * lineHeight() - (lineHeight() - textHeight(kTextScale));
   layout.grid_y = layout.title_y + layout.title_height + kGap;
   layout.colour_bar_y = layout.grid_y + layout.grid_height + kGap;
   layout.label_y = layout.colour_bar_y + kColourBarHeight + kGap / 2;
@@ -289,13 +296,14 @@ std::array<std::string, 3> pictureTitles(const DetectionResult& result) {
   if (h.tilt != 0.0) where += ", tilt " + degrees(h.tilt);
   if (h.width_fraction != 1.0) where += ", opening " + fixed(100.0 * h.width_fraction, 0) + "%";
   const std::size_t k = result.grasps.size();
-  const std::string first = k == 0 ? "height grid (no grasp found)"
+  const std::string first = k == 0   ? "height grid (no grasp found)"
                             : k == 1 ? "height grid with the top grasp"
                                      : "height grid with top-" + std::to_string(k) + " grasps";
   return {first, "SVM indicator " + where, "weighted evaluation " + where};
 }
 
-PictureLayout graspPictureLayout(const WindowGrid& top, const WindowGrid& best, const DetectionResult& result) {
+PictureLayout graspPictureLayout(const WindowGrid& top, const WindowGrid& best,
+                                 const DetectionResult& result) {
   auto titles = pictureTitles(result);
   auto lay = [&] {
     return layoutPanels({{top.rows(), top.cols(), titles[0], top.scale_x},
@@ -313,20 +321,23 @@ PictureLayout graspPictureLayout(const WindowGrid& top, const WindowGrid& best, 
   return layout;
 }
 
-RgbImage renderGraspPicture(const GraspDetector& detector, const pcl::PointCloud<pcl::PointXYZ>& cloud,
+RgbImage renderGraspPicture(const GraspDetector& detector,
+                            const pcl::PointCloud<pcl::PointXYZ>& cloud,
                             const DetectionResult& result) {
   const HypothesisGrids top = detector.evaluate(cloud, Hypothesis{0.0, 0.0, 1.0});
   const HypothesisGrids best = detector.evaluate(cloud, result.best_hypothesis);
   const PictureLayout layout = graspPictureLayout(top.grid, best.grid, result);
   const bool others = result.grasps.size() > 1;
   RgbImage img(layout.width, layout.height, {255, 255, 255});
-  const Panel p1{top.grid, layout.panels[0], layout.grid_y}, p2{best.grid, layout.panels[1], layout.grid_y},
+  const Panel p1{top.grid, layout.panels[0], layout.grid_y},
+      p2{best.grid, layout.panels[1], layout.grid_y},
       p3{best.grid, layout.panels[2], layout.grid_y};
 
   const double zmax = std::max(0.02, static_cast<double>(top.grid.heights.maxCoeff()));
   p1.drawHeights(img, zmax, 1.0);
   for (std::size_t k = result.grasps.size(); k-- > 0;)
-    p1.drawGrasp(img, transformed(result.grasps[k], result.table_from_input), k == 0 ? kBest : kOther);
+    p1.drawGrasp(img, transformed(result.grasps[k], result.table_from_input),
+                 k == 0 ? kBest : kOther);
   const double dmax = std::max(1e-3, maxPositive(best.decision));
   p2.drawHeights(img, zmax, 0.5);
   p2.drawCorners(img, best.decision, dmax);

@@ -218,7 +218,11 @@ std::u32string decodeUtf8(const std::string& text) {
   std::u32string out;
   for (std::size_t i = 0; i < text.size();) {
     const auto b = static_cast<unsigned char>(text[i]);
-    const int extra = b < 0x80 ? 0 : (b >> 5) == 0x6 ? 1 : (b >> 4) == 0xE ? 2 : (b >> 3) == 0x1E ? 3 : -1;
+    const int extra = b < 0x80           ? 0
+                      : (b >> 5) == 0x6  ? 1
+                      : (b >> 4) == 0xE  ? 2
+                      : (b >> 3) == 0x1E ? 3
+                                         : -1;
     bool ok = extra >= 0 && i + extra < text.size();
     char32_t c = extra == 0 ? b : extra == 1 ? (b & 0x1F) : extra == 2 ? (b & 0x0F) : (b & 0x07);
     for (int k = 1; ok && k <= extra; ++k) {
@@ -244,7 +248,8 @@ void RgbImage::text(int x, int y, const std::string& text, Rgb c, int scale) {
     for (int r = 0; r < kGlyphHeight; ++r)
       for (int col = 0; col < kGlyphWidth; ++col)
         if (bits[r] & (1u << (kGlyphWidth - 1 - col)))
-          fillRect(x + col * scale, y + r * scale, x + (col + 1) * scale - 1, y + (r + 1) * scale - 1, c);
+          fillRect(x + col * scale, y + r * scale, x + (col + 1) * scale - 1,
+                   y + (r + 1) * scale - 1, c);
     x += kGlyphAdvance * scale;
   }
 }
@@ -257,7 +262,8 @@ Rgb colourRamp(double t) {
   const int i = std::min(2, static_cast<int>(s));
   const double f = s - i;
   auto mix = [&](int k) {
-    return static_cast<std::uint8_t>(std::lround(stops[i][k] + f * (stops[i + 1][k] - stops[i][k])));
+    return static_cast<std::uint8_t>(
+        std::lround(stops[i][k] + f * (stops[i + 1][k] - stops[i][k])));
   };
   return {mix(0), mix(1), mix(2)};
 }

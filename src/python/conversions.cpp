@@ -41,10 +41,14 @@ py::array_t<double, py::array::c_style | py::array::forcecast> floatArray(const 
 
 const char* codeName(DetectionError::Code c) {
   switch (c) {
-    case DetectionError::Code::kEmptyCloud: return "empty_cloud";
-    case DetectionError::Code::kNoFinitePoints: return "no_finite_points";
-    case DetectionError::Code::kNoPointsInSearchArea: return "no_points_in_search_area";
-    case DetectionError::Code::kTableNotFound: return "table_not_found";
+    case DetectionError::Code::kEmptyCloud:
+      return "empty_cloud";
+    case DetectionError::Code::kNoFinitePoints:
+      return "no_finite_points";
+    case DetectionError::Code::kNoPointsInSearchArea:
+      return "no_points_in_search_area";
+    case DetectionError::Code::kTableNotFound:
+      return "table_not_found";
   }
   return "unknown";
 }
@@ -95,7 +99,8 @@ Eigen::Isometry3d isometryFromArray(const py::handle& m, const std::string& what
   const Eigen::Matrix3d rot = t.topLeftCorner<3, 3>();
   if (!t.allFinite() || !(rot.transpose() * rot).isApprox(Eigen::Matrix3d::Identity(), 1e-4) ||
       rot.determinant() < 0 || !t.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1)))
-    throw py::value_error(what + ": not a rigid transform (rotation + translation, last row 0 0 0 1)");
+    throw py::value_error(what +
+                          ": not a rigid transform (rotation + translation, last row 0 0 0 1)");
   Eigen::Isometry3d iso;
   iso.matrix() = t;
   return iso;
@@ -143,12 +148,12 @@ void registerExceptions(py::module_& m) {
       m, "DetectionError", PyExc_ValueError,
       "Input that makes detection impossible (empty cloud, all NaN, nothing in the search area, "
       "no table). A ValueError; `code` names the case.");
-  static py::handle cloud_read = makeException(
-      m, "CloudReadError", PyExc_OSError,
-      "A PCD file that cannot be read. `code`: 'cannot_open' or 'corrupt'.");
-  static py::handle model = makeException(
-      m, "ModelError", PyExc_RuntimeError,
-      "A model folder that is missing or corrupt (names the file and the problem).");
+  static py::handle cloud_read =
+      makeException(m, "CloudReadError", PyExc_OSError,
+                    "A PCD file that cannot be read. `code`: 'cannot_open' or 'corrupt'.");
+  static py::handle model =
+      makeException(m, "ModelError", PyExc_RuntimeError,
+                    "A model folder that is missing or corrupt (names the file and the problem).");
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

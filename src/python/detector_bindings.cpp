@@ -68,7 +68,8 @@ bool setSpecial(DetectorParameters& p, const std::string& key, const py::handle&
     p.search_center_set = !v.is_none();
     p.search_center = p.search_center_set ? Vec3(vectorFromArray(v, 3, key)) : Vec3::Zero();
   } else if (key == "search_size") {
-    p.search_size = v.is_none() ? Eigen::Vector2d::Zero() : Eigen::Vector2d(vectorFromArray(v, 2, key));
+    p.search_size =
+        v.is_none() ? Eigen::Vector2d::Zero() : Eigen::Vector2d(vectorFromArray(v, 2, key));
   } else if (key == "max_time") {
     p.max_time = v.is_none() ? std::numeric_limits<double>::infinity() : py::cast<double>(v);
   } else if (key == "quality_threshold") {
@@ -87,7 +88,8 @@ void applyDetectorParameters(DetectorParameters& p, const py::kwargs& kw, bool p
   for (const auto& item : kw) {
     const std::string key = py::str(item.first).cast<std::string>();
     if (per_call && key == "use_prefilter")
-      throw py::type_error("use_prefilter is fixed when the Detector is made: pass it to Detector()");
+      throw py::type_error(
+          "use_prefilter is fixed when the Detector is made: pass it to Detector()");
     if (!detectorFields().set(p, key, item.second) && !setSpecial(p, key, item.second))
       unknownParameter("Detector", key, detectorParameterNames());
   }
@@ -141,7 +143,8 @@ class Detector {
     detector_ = std::make_shared<const GraspDetector>(features_, classifier_, params_);
   }
 
-  DetectionResult detect(const py::handle& points, const py::object& png, const py::kwargs& kw) const {
+  DetectionResult detect(const py::handle& points, const py::object& png,
+                         const py::kwargs& kw) const {
     const pcl::PointCloud<pcl::PointXYZ> cloud = cloudFromArray(points, "points");
     std::shared_ptr<const GraspDetector> det = detector_;
     if (!kw.empty()) {
@@ -180,9 +183,10 @@ std::string graspRepr(const Grasp& g) {
 using FingerMatrix = Eigen::Matrix<double, 2, 3, Eigen::RowMajor>;
 
 void bindGrasp(py::module_& m) {
-  py::class_<Grasp>(m, "Grasp",
-                    "One parallel-jaw grasp; vectors [m] in the frame of the cloud given to detect() "
-                    "(doc/conventions.md). The fields of haf_detect's JSON.")
+  py::class_<Grasp>(
+      m, "Grasp",
+      "One parallel-jaw grasp; vectors [m] in the frame of the cloud given to detect() "
+      "(doc/conventions.md). The fields of haf_detect's JSON.")
       .def(py::init<>())
       .def_readwrite("score", &Grasp::score, "eq. 5 value (integer part) + tie-break fraction")
       .def_readwrite("center", &Grasp::center, "[m] tool centre point on the top surface")
@@ -204,29 +208,34 @@ void bindGrasp(py::module_& m) {
       .def_readwrite("tilt", &Grasp::tilt, "[rad] approach from the downward table normal")
       .def_readwrite("width_fraction", &Grasp::width_fraction, "pre-grasp opening / maximum")
       .def_readwrite("opening_width", &Grasp::opening_width, "[m] pre-grasp opening")
-      .def("to_dict", [](const Grasp& g) { return jsonToPython(toJson(g)); },
-           "The grasp as haf_detect's JSON object (plain lists).")
+      .def(
+          "to_dict", [](const Grasp& g) { return jsonToPython(toJson(g)); },
+          "The grasp as haf_detect's JSON object (plain lists).")
       .def_static(
           "from_dict",
           [](const py::handle& d) {
-            const std::string text = py::module_::import("json").attr("dumps")(d).cast<std::string>();
+            const std::string text =
+                py::module_::import("json").attr("dumps")(d).cast<std::string>();
             try {
               return graspFromJson(nlohmann::json::parse(text));
             } catch (const nlohmann::json::exception& e) {
               throw py::value_error(std::string("not a grasp: ") + e.what());
             }
           },
-          py::arg("d"), "A grasp from haf_detect's JSON object (e.g. one of json.load(f)['grasps']).")
+          py::arg("d"),
+          "A grasp from haf_detect's JSON object (e.g. one of json.load(f)['grasps']).")
       .def("__repr__", &graspRepr);
 }
 
 void bindResult(py::module_& m) {
-  py::class_<DetectionResult>(m, "DetectionResult",
-                              "What Detector.detect() returns: the grasps (best first, in the input "
-                              "frame) and the status. Iterable and indexable like its grasps.")
+  py::class_<DetectionResult>(
+      m, "DetectionResult",
+      "What Detector.detect() returns: the grasps (best first, in the input "
+      "frame) and the status. Iterable and indexable like its grasps.")
       .def_readonly("grasps", &DetectionResult::grasps)
-      .def_property_readonly("status", [](const DetectionResult& r) { return toString(r.status); },
-                             "'ok', 'no_grasp', 'timeout' or 'threshold_reached'")
+      .def_property_readonly(
+          "status", [](const DetectionResult& r) { return toString(r.status); },
+          "'ok', 'no_grasp', 'timeout' or 'threshold_reached'")
       .def_property_readonly(
           "table_from_input",
           [](const DetectionResult& r) { return Eigen::Matrix4d(r.table_from_input.matrix()); },
@@ -245,8 +254,9 @@ void bindResult(py::module_& m) {
                                d["width_fraction"] = r.best_hypothesis.width_fraction;
                                return d;
                              })
-      .def("to_dict", [](const DetectionResult& r) { return jsonToPython(toJson(r)); },
-           "The result as haf_detect's JSON (a dict of plain lists and numbers).")
+      .def(
+          "to_dict", [](const DetectionResult& r) { return jsonToPython(toJson(r)); },
+          "The result as haf_detect's JSON (a dict of plain lists and numbers).")
       .def("__len__", [](const DetectionResult& r) { return r.grasps.size(); })
       .def("__getitem__",
            [](const DetectionResult& r, py::ssize_t i) {
@@ -267,8 +277,10 @@ void bindDetector(py::module_& m) {
                        "HAF grasp detector (the one haf_detect runs). Keyword parameters are "
                        "DetectorParameters fields (doc/python.md); the model is loaded once.")
       .def(py::init<const std::string&, const std::string&, const py::kwargs&>(),
-           py::arg("model_dir") = std::string(HAF_GRASP_DEFAULT_MODEL_DIR), py::arg("profile") = "top")
-      .def("detect", &Detector::detect, py::arg("points"), py::kw_only(), py::arg("png") = py::none(),
+           py::arg("model_dir") = std::string(HAF_GRASP_DEFAULT_MODEL_DIR),
+           py::arg("profile") = "top")
+      .def("detect", &Detector::detect, py::arg("points"), py::kw_only(),
+           py::arg("png") = py::none(),
            "detect(points, *, png=None, **parameters) -> DetectionResult\n\n"
            "points: (N, 3) float32/float64 x, y, z [m] (NaN rows ignored), z up with the table at "
            "z = 0 unless fit_table or table_from_input say otherwise. Keyword parameters override "
@@ -282,7 +294,8 @@ void bindDetector(py::module_& m) {
 
 }  // namespace
 
-void unknownParameter(const std::string& owner, const std::string& key, std::vector<std::string> known) {
+void unknownParameter(const std::string& owner, const std::string& key,
+                      std::vector<std::string> known) {
   std::sort(known.begin(), known.end());
   std::string list;
   for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;

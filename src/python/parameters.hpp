@@ -37,7 +37,8 @@ struct ScalarFields {
         requireInt(key, value);
         p.*(u->second) = py::cast<unsigned>(value);
       } else if (auto b = bools.find(key); b != bools.end()) {
-        if (!py::isinstance<py::bool_>(value)) throw py::type_error(key + ": expected True or False");
+        if (!py::isinstance<py::bool_>(value))
+          throw py::type_error(key + ": expected True or False");
         p.*(b->second) = py::cast<bool>(value);
       } else if (auto s = strings.find(key); s != strings.end()) {
         if (!py::isinstance<py::str>(value)) throw py::type_error(key + ": expected a string");

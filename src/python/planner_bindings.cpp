@@ -119,8 +119,8 @@ class Planner {
     planner_ = std::make_unique<planning::Planner>(std::move(model), p);
   }
 
-  PlanOutcome plan(const py::handle& points, const py::handle& grasps, const py::object& joint_state,
-                   const py::object& table_from_input) const {
+  PlanOutcome plan(const py::handle& points, const py::handle& grasps,
+                   const py::object& joint_state, const py::object& table_from_input) const {
     PlanOutcome out;
     const bool given = !table_from_input.is_none();
     if (given) out.table_from_input = isometryFromArray(table_from_input, "table_from_input");
@@ -129,7 +129,8 @@ class Planner {
       req.grasps.push_back(transformed(g, out.table_from_input));
     req.cloud = finitePoints(cloudFromArray(points, "points"), out.table_from_input, "points");
     if (!joint_state.is_none()) {
-      const auto js = vectorFromArray(joint_state, static_cast<int>(py::len(joint_state)), "joint_state");
+      const auto js =
+          vectorFromArray(joint_state, static_cast<int>(py::len(joint_state)), "joint_state");
       req.joint_state.assign(js.data(), js.data() + js.size());
     }
     req.robot = planner_->robot().name;
@@ -153,9 +154,12 @@ class Planner {
 
 const char* robotCode(RobotModelError::Code c) {
   switch (c) {
-    case RobotModelError::Code::kUnknownRobot: return "unknown_robot";
-    case RobotModelError::Code::kMalformedUrdf: return "malformed_urdf";
-    case RobotModelError::Code::kBadYaml: return "bad_yaml";
+    case RobotModelError::Code::kUnknownRobot:
+      return "unknown_robot";
+    case RobotModelError::Code::kMalformedUrdf:
+      return "malformed_urdf";
+    case RobotModelError::Code::kBadYaml:
+      return "bad_yaml";
   }
   return "unknown";
 }
@@ -163,10 +167,12 @@ const char* robotCode(RobotModelError::Code c) {
 void bindTrajectory(py::module_& m) {
   py::class_<JointTrajectory>(m, "Trajectory", "A timed joint trajectory (trajectory_msgs-like).")
       .def_readonly("joint_names", &JointTrajectory::joint_names)
-      .def_property_readonly("positions", [](const JointTrajectory& t) { return positions(t, false); },
-                             "(M, J) [rad | m], one row per point")
-      .def_property_readonly("velocities", [](const JointTrajectory& t) { return positions(t, true); },
-                             "(M, J) [rad/s | m/s] (NaN where not given)")
+      .def_property_readonly(
+          "positions", [](const JointTrajectory& t) { return positions(t, false); },
+          "(M, J) [rad | m], one row per point")
+      .def_property_readonly(
+          "velocities", [](const JointTrajectory& t) { return positions(t, true); },
+          "(M, J) [rad/s | m/s] (NaN where not given)")
       .def_property_readonly("times", &times, "(M,) time_from_start [s]")
       .def_property_readonly("duration", &JointTrajectory::duration, "[s]")
       .def("__len__", [](const JointTrajectory& t) { return t.points.size(); })
@@ -180,10 +186,12 @@ void bindResult(py::module_& m) {
   auto r = [](auto member) { return [member](const PlanOutcome& o) { return o.result.*member; }; };
   py::class_<PlanOutcome>(m, "PlanResult",
                           "What Planner.plan() returns; poses and points in the table frame.")
-      .def_property_readonly("status", [](const PlanOutcome& o) { return planning::toString(o.result.status); },
-                             "'ok', 'no_ik', 'no_path', 'approach_collision', 'timeout', "
-                             "'empty_cloud' or 'invalid_input'")
-      .def_property_readonly("ok", [](const PlanOutcome& o) { return o.result.status == planning::PlanStatus::kOk; })
+      .def_property_readonly(
+          "status", [](const PlanOutcome& o) { return planning::toString(o.result.status); },
+          "'ok', 'no_ik', 'no_path', 'approach_collision', 'timeout', "
+          "'empty_cloud' or 'invalid_input'")
+      .def_property_readonly(
+          "ok", [](const PlanOutcome& o) { return o.result.status == planning::PlanStatus::kOk; })
       .def_property_readonly("message", r(&PlanResult::message))
       .def_property_readonly("grasp_index", r(&PlanResult::grasp_index), "index of the grasp used")
       .def_property_readonly("adjusted_grasp", r(&PlanResult::adjusted_grasp),
@@ -198,8 +206,12 @@ void bindResult(py::module_& m) {
                              })
       .def_property_readonly("finger_touches", r(&PlanResult::finger_touches))
       .def_property_readonly("closed_width", r(&PlanResult::closed_width), "[m]")
-      .def_property_readonly("pre_grasp_pose", [](const PlanOutcome& o) { return Eigen::Matrix4d(o.result.pre_grasp_pose.matrix()); })
-      .def_property_readonly("grasp_pose", [](const PlanOutcome& o) { return Eigen::Matrix4d(o.result.grasp_pose.matrix()); })
+      .def_property_readonly(
+          "pre_grasp_pose",
+          [](const PlanOutcome& o) { return Eigen::Matrix4d(o.result.pre_grasp_pose.matrix()); })
+      .def_property_readonly(
+          "grasp_pose",
+          [](const PlanOutcome& o) { return Eigen::Matrix4d(o.result.grasp_pose.matrix()); })
       .def_property_readonly("pre_grasp_joints", r(&PlanResult::pre_grasp_joints))
       .def_property_readonly("grasp_joints", r(&PlanResult::grasp_joints))
       .def_property_readonly("approach", r(&PlanResult::approach), "current state -> pre-grasp")
@@ -227,11 +239,12 @@ void bindResult(py::module_& m) {
                                return l;
                              })
       .def_property_readonly("planning_time", r(&PlanResult::planning_time), "[s] wall")
-      .def_property_readonly("table_from_input",
-                             [](const PlanOutcome& o) { return Eigen::Matrix4d(o.table_from_input.matrix()); })
+      .def_property_readonly(
+          "table_from_input",
+          [](const PlanOutcome& o) { return Eigen::Matrix4d(o.table_from_input.matrix()); })
       .def("__repr__", [](const PlanOutcome& o) {
-        return "PlanResult(status='" + std::string(planning::toString(o.result.status)) + "', grasp_index=" +
-               std::to_string(o.result.grasp_index) + ")";
+        return "PlanResult(status='" + std::string(planning::toString(o.result.status)) +
+               "', grasp_index=" + std::to_string(o.result.grasp_index) + ")";
       });
 }
 
@@ -240,7 +253,8 @@ void bindPlanner(py::module_& m) {
                       "Approach planner (haf_plan's): collision world, approach, IK, OMPL path. "
                       "Keyword parameters are PlannerParameters fields (doc/python.md).")
       .def(py::init<const std::string&, const std::string&, const py::kwargs&>(),
-           py::arg("robot") = "schunk_lwa", py::arg("robots_dir") = std::string(HAF_GRASP_DEFAULT_ROBOTS_DIR))
+           py::arg("robot") = "schunk_lwa",
+           py::arg("robots_dir") = std::string(HAF_GRASP_DEFAULT_ROBOTS_DIR))
       .def("plan", &Planner::plan, py::arg("points"), py::arg("grasps"), py::kw_only(),
            py::arg("joint_state") = py::none(), py::arg("table_from_input") = py::none(),
            "plan(points, grasps, *, joint_state=None, table_from_input=None) -> PlanResult\n\n"
@@ -250,7 +264,8 @@ void bindPlanner(py::module_& m) {
            "else identity). joint_state: arm joints (default: home). Bad input of the planner "
            "becomes a status; a bad array raises ValueError. The GIL is released while planning.")
       .def_property_readonly("robot", [](const Planner& p) { return p.robot().name; })
-      .def_property_readonly("arm_joint_names", [](const Planner& p) { return p.robot().arm_joint_names; })
+      .def_property_readonly("arm_joint_names",
+                             [](const Planner& p) { return p.robot().arm_joint_names; })
       .def_property_readonly("home", [](const Planner& p) { return p.robot().home; })
       .def_property_readonly("parameters", &Planner::parameters);
 }
@@ -273,8 +288,7 @@ void bindPlanning(py::module_& m) {
   bindPlanner(m);
   m.attr("DEFAULT_ROBOTS_DIR") = std::string(HAF_GRASP_DEFAULT_ROBOTS_DIR);
   m.def(
-      "robots",
-      [](const std::string& dir) { return planning::listRobots(dir); },
+      "robots", [](const std::string& dir) { return planning::listRobots(dir); },
       py::arg("robots_dir") = std::string(HAF_GRASP_DEFAULT_ROBOTS_DIR),
       "Names of the robots in robots_dir (folders with robot.urdf and robot.yaml).");
 }

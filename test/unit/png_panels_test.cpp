@@ -16,7 +16,8 @@ constexpr double kPi = 3.14159265358979323846;
 bool ink(const RgbImage& img, int x, int y) { return img.get(x, y).r < 128; }
 
 // '4' as drawn in src/io/rgb_image.cpp, checked by hand: rows top to bottom.
-const char* const kFour[8] = {"...#.", "..##.", ".#.#.", "#..#.", "#####", "...#.", "...#.", "....."};
+const char* const kFour[8] = {"...#.", "..##.", ".#.#.", "#..#.",
+                              "#####", "...#.", "...#.", "....."};
 
 TEST(Font, DrawsTheHandCheckedGlyphOfFour) {
   RgbImage img(9, 12, {255, 255, 255});
@@ -33,7 +34,8 @@ TEST(Font, ScaleTwoDrawsTwoByTwoBlocks) {
   RgbImage img(12, 16, {255, 255, 255});
   img.text(0, 0, "4", {0, 0, 0}, 2);
   for (int y = 0; y < 16; ++y)
-    for (int x = 0; x < 10; ++x) EXPECT_EQ(ink(img, x, y), kFour[y / 2][x / 2] == '#') << x << "," << y;
+    for (int x = 0; x < 10; ++x)
+      EXPECT_EQ(ink(img, x, y), kFour[y / 2][x / 2] == '#') << x << "," << y;
 }
 
 TEST(Font, GlyphBitsAndWidths) {
@@ -77,7 +79,8 @@ TEST(PanelLayout, GridsShareOneHeightAndOnlyTheFixedBordersStayEmpty) {
     EXPECT_EQ(p.x, x);
     EXPECT_EQ(p.width, p.grid_width);  // wide enough grids: no side margins
     EXPECT_EQ(p.grid_x, p.x);
-    for (const std::string& line : p.title_lines) EXPECT_LE(textWidth(line, pic::kTextScale), p.width);
+    for (const std::string& line : p.title_lines)
+      EXPECT_LE(textWidth(line, pic::kTextScale), p.width);
     x += p.width + pic::kPanelGap;
   }
   EXPECT_EQ(l.width, x - pic::kPanelGap + pic::kBorder);
@@ -166,11 +169,13 @@ TEST(GraspPicture, PngHasTheLayoutSizeAndNoEmptyArea) {
   EXPECT_FALSE(l.legend_in_footer);
   std::string title;
   for (const auto& line : l.panels[0].title_lines) title += (title.empty() ? "" : " ") + line;
-  EXPECT_EQ(title, "height grid with top-" + std::to_string(r.grasps.size()) + " grasps (red = best)");
+  EXPECT_EQ(title,
+            "height grid with top-" + std::to_string(r.grasps.size()) + " grasps (red = best)");
   const auto titles = pictureTitles(r);
-  const PictureLayout plain = layoutPanels({{top.grid.rows(), top.grid.cols(), titles[0], top.grid.scale_x},
-                                            {best.grid.rows(), best.grid.cols(), titles[1], best.grid.scale_x},
-                                            {best.grid.rows(), best.grid.cols(), titles[2], best.grid.scale_x}});
+  const PictureLayout plain =
+      layoutPanels({{top.grid.rows(), top.grid.cols(), titles[0], top.grid.scale_x},
+                    {best.grid.rows(), best.grid.cols(), titles[1], best.grid.scale_x},
+                    {best.grid.rows(), best.grid.cols(), titles[2], best.grid.scale_x}});
   EXPECT_EQ(plain.width, l.width);
   EXPECT_EQ(img.width(), l.width);
   EXPECT_EQ(img.height(), l.height);
@@ -179,7 +184,8 @@ TEST(GraspPicture, PngHasTheLayoutSizeAndNoEmptyArea) {
   // bar, and the blank rows of the text lines; the grid rows are never white.
   for (const PanelLayout& panel : l.panels) {
     int white_rows = 0;
-    for (int y = 0; y < img.height(); ++y) white_rows += whiteRow(img, y, panel.x, panel.x + panel.width);
+    for (int y = 0; y < img.height(); ++y)
+      white_rows += whiteRow(img, y, panel.x, panel.x + panel.width);
     EXPECT_LE(white_rows, 2 * picture::kBorder + 4 * picture::kGap + l.title_height / 2 + 8);
     for (int y = l.grid_y; y < l.grid_y + l.grid_height; ++y)
       EXPECT_FALSE(whiteRow(img, y, panel.grid_x, panel.grid_x + panel.grid_width)) << y;
@@ -198,7 +204,9 @@ TEST(GraspPicture, PngHasTheLayoutSizeAndNoEmptyArea) {
   in.read(reinterpret_cast<char*>(header), 24);
   ASSERT_TRUE(in);
   EXPECT_EQ(std::string(reinterpret_cast<char*>(header) + 12, 4), "IHDR");
-  auto be32 = [&](int o) { return (header[o] << 24) | (header[o + 1] << 16) | (header[o + 2] << 8) | header[o + 3]; };
+  auto be32 = [&](int o) {
+    return (header[o] << 24) | (header[o + 1] << 16) | (header[o + 2] << 8) | header[o + 3];
+  };
   EXPECT_EQ(be32(16), l.width);
   EXPECT_EQ(be32(20), l.height);
 }

@@ -25,15 +25,15 @@ Grasp graspFromJson(const nlohmann::json& j);
 /// The grids of all panels are drawn at one height (each at its own scale), so the panels end
 /// on one line and nothing but the fixed borders and gaps stays white.
 namespace picture {
-constexpr int kBorder = 8;            ///< [px] white frame around the picture
-constexpr int kPanelGap = 24;         ///< [px] between two panels
-constexpr int kGap = 6;               ///< [px] between the rows of one panel
-constexpr int kTextScale = 2;         ///< font pixel size of titles and labels
-constexpr int kMinGridHeight = 360;   ///< [px] small grids are enlarged to this
-constexpr int kCellPx = 6;            ///< [px] per cell of the tallest grid, unless enlarged
-constexpr int kMinPanelWidth = 260;   ///< [px] narrow grids are centred in this
-constexpr int kColourBarHeight = 12;  ///< [px]
-constexpr int kScaleBarHeight = 6;    ///< [px] thickness of the 10 cm bar
+constexpr int kBorder = 8;                ///< [px] white frame around the picture
+constexpr int kPanelGap = 24;             ///< [px] between two panels
+constexpr int kGap = 6;                   ///< [px] between the rows of one panel
+constexpr int kTextScale = 2;             ///< font pixel size of titles and labels
+constexpr int kMinGridHeight = 360;       ///< [px] small grids are enlarged to this
+constexpr int kCellPx = 6;                ///< [px] per cell of the tallest grid, unless enlarged
+constexpr int kMinPanelWidth = 260;       ///< [px] narrow grids are centred in this
+constexpr int kColourBarHeight = 12;      ///< [px]
+constexpr int kScaleBarHeight = 6;        ///< [px] thickness of the 10 cm bar
 constexpr double kScaleBarLength = 0.10;  ///< [m]
 }  // namespace picture
 
@@ -56,7 +56,7 @@ struct PanelLayout {
 
 struct PictureLayout {
   int width = 0, height = 0;
-  int title_y = 0, title_height = 0;     ///< the title block (as tall as the longest title)
+  int title_y = 0, title_height = 0;  ///< the title block (as tall as the longest title)
   int grid_y = 0, grid_height = 0;
   int colour_bar_y = 0, label_y = 0, scale_bar_y = 0;
   std::vector<PanelLayout> panels;
@@ -82,7 +82,8 @@ PictureLayout graspPictureLayout(const WindowGrid& top, const WindowGrid& best,
 /// values > 0) and (3) the weighted evaluation (eq. 5) of the best hypothesis, in its own
 /// rotated grid, with the best grasp; each with a colour bar and a 10 cm scale bar.
 RgbImage renderGraspPicture(const GraspDetector& detector,
-                            const pcl::PointCloud<pcl::PointXYZ>& cloud, const DetectionResult& result);
+                            const pcl::PointCloud<pcl::PointXYZ>& cloud,
+                            const DetectionResult& result);
 
 /// renderGraspPicture() written as a PNG. @throw std::runtime_error on I/O failure.
 void writeGraspPicture(const std::string& path, const GraspDetector& detector,

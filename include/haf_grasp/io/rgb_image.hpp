@@ -40,7 +40,8 @@ class RgbImage {
 constexpr int kGlyphWidth = 5;
 constexpr int kGlyphHeight = 8;
 constexpr int kGlyphAdvance = 6;  ///< [font pixels] per character, including one blank column
-using Glyph = std::array<std::uint8_t, kGlyphHeight>;  ///< rows top to bottom; bit 4 = leftmost column
+using Glyph =
+    std::array<std::uint8_t, kGlyphHeight>;  ///< rows top to bottom; bit 4 = leftmost column
 /// The glyph of Unicode code point @p c, or nullptr when the font has none.
 const Glyph* glyph(char32_t c);
 /// Code points of UTF-8 @p text (an invalid byte becomes U+FFFD).
