@@ -54,9 +54,6 @@ if(CATKIN_ENABLE_TESTING)
     list(APPEND haf_python_test_deps haf_plan)
     list(APPEND haf_python_test_env HAF_PLAN_BIN=$<TARGET_FILE:haf_plan>)
   endif()
-  # One ENV word: haf_add_pytest puts its ENV list into a single shell command string, where
-  # a list's ';' would split the command.
-  string(REPLACE ";" " " haf_python_test_env "${haf_python_test_env}")
   haf_add_pytest(test/python/test_python_api.py
-    DEPENDENCIES ${haf_python_test_deps} ENV "${haf_python_test_env}")
+    DEPENDENCIES ${haf_python_test_deps} ENV ${haf_python_test_env})
 endif()

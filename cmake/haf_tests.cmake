@@ -6,8 +6,9 @@ function(haf_add_pytest file)
   cmake_parse_arguments(ARG "" "" "DEPENDENCIES;ENV" ${ARGN})
   get_filename_component(name ${file} NAME_WE)
   set(xml ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-${name}.xml)
+  string(REPLACE ";" " " env "${ARG_ENV}")  # a list would split the command into several
   catkin_run_tests_target("pytest" ${name} "pytest-${name}.xml"
-    COMMAND "${CMAKE_COMMAND} -E env ${ARG_ENV} /usr/bin/python3 -m pytest -q -p no:cacheprovider --junit-xml=${xml} ${CMAKE_CURRENT_SOURCE_DIR}/${file}"
+    COMMAND "${CMAKE_COMMAND} -E env ${env} /usr/bin/python3 -m pytest -q -p no:cacheprovider --junit-xml=${xml} ${CMAKE_CURRENT_SOURCE_DIR}/${file}"
     DEPENDENCIES ${ARG_DEPENDENCIES}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 endfunction()
