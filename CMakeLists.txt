@@ -13,7 +13,8 @@ get_filename_component(HAF_DEFAULT_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../sh
 set(HAF_SHARED_DIR "${HAF_DEFAULT_SHARED_DIR}" CACHE PATH "Folder holding the shared data/ tree")
 
 find_package(catkin REQUIRED COMPONENTS
-  message_generation std_msgs geometry_msgs sensor_msgs actionlib_msgs trajectory_msgs)
+  message_generation std_msgs geometry_msgs sensor_msgs actionlib_msgs trajectory_msgs
+  dynamic_reconfigure)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(PCL 1.10 REQUIRED COMPONENTS common io sample_consensus)
 find_package(Threads REQUIRED)
@@ -26,11 +27,14 @@ add_message_files(FILES Grasp.msg)
 add_service_files(FILES GripperCommand.srv)
 add_action_files(FILES CalcGrasps.action PlanGrasp.action ExecuteTrajectory.action)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs sensor_msgs actionlib_msgs trajectory_msgs)
+# Run-time parameters of grasp_server and approach_planner (doc/ros.md, doc/pipeline.md).
+generate_dynamic_reconfigure_options(cfg/GraspServer.cfg cfg/ApproachPlanner.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES haf_grasp_core
   CATKIN_DEPENDS message_runtime std_msgs geometry_msgs sensor_msgs actionlib_msgs trajectory_msgs
+    dynamic_reconfigure
 )
 
 # --- ROS-free libraries ------------------------------------------------------------------

@@ -3,7 +3,7 @@
 # haf_grasp_core; everything here links haf_grasp_core and ${catkin_LIBRARIES}.
 find_package(catkin REQUIRED COMPONENTS
   roscpp actionlib actionlib_msgs geometry_msgs sensor_msgs std_msgs std_srvs visualization_msgs
-  tf2 tf2_ros tf2_eigen rosbag)
+  tf2 tf2_ros tf2_eigen rosbag dynamic_reconfigure)
 
 add_library(haf_grasp_ros
   src/ros/conversions.cpp
@@ -18,7 +18,7 @@ target_include_directories(haf_grasp_ros SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
 target_link_libraries(haf_grasp_ros PUBLIC haf_grasp_core ${catkin_LIBRARIES})
 target_compile_definitions(haf_grasp_ros PRIVATE
   HAF_GRASP_DEFAULT_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/model")
-add_dependencies(haf_grasp_ros ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+add_dependencies(haf_grasp_ros ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg ${catkin_EXPORTED_TARGETS})
 
 foreach(node grasp_server grasp_client)
   add_executable(${node} src/nodes/${node}_node.cpp)

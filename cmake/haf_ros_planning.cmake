@@ -17,7 +17,7 @@ target_link_libraries(haf_grasp_driver PUBLIC haf_grasp_planning)
 # --- ROS layer -----------------------------------------------------------------------------
 find_package(catkin REQUIRED COMPONENTS
   roscpp actionlib actionlib_msgs geometry_msgs sensor_msgs std_msgs trajectory_msgs
-  visualization_msgs tf2 tf2_ros tf2_eigen rosbag)
+  visualization_msgs tf2 tf2_ros tf2_eigen rosbag dynamic_reconfigure)
 
 add_library(haf_grasp_ros_planning
   src/ros/trajectory_conversions.cpp
@@ -32,8 +32,10 @@ target_include_directories(haf_grasp_ros_planning SYSTEM PUBLIC ${catkin_INCLUDE
 target_link_libraries(haf_grasp_ros_planning PUBLIC haf_grasp_ros haf_grasp_planning haf_grasp_driver
   ${catkin_LIBRARIES})  # urdfdom (urdf_parser) comes with haf_grasp_planning
 target_compile_definitions(haf_grasp_ros_planning PRIVATE
-  HAF_GRASP_DEFAULT_ROBOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config/robots")
-add_dependencies(haf_grasp_ros_planning ${PROJECT_NAME}_generate_messages_cpp ${catkin_EXPORTED_TARGETS})
+  HAF_GRASP_DEFAULT_ROBOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/config/robots"
+  HAF_GRASP_DEMO_CLOUD="${CMAKE_CURRENT_SOURCE_DIR}/data/demo/synthetic_scene.pcd")
+add_dependencies(haf_grasp_ros_planning ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg
+  ${catkin_EXPORTED_TARGETS})
 
 foreach(node approach_planner robot_driver pick_client)
   add_executable(${node} src/nodes/${node}_node.cpp)
@@ -69,4 +71,7 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(test/ros/${t} DEPENDENCIES pipeline_rostest)
   endforeach()
   endif()
+  # Every node with no parameters (as under plain rosrun), zero goal fields, dynamic_reconfigure,
+  # feedback, pick_client: a Python rostest (test/ros/defaults_test.py).
+  add_rostest(test/ros/defaults.test DEPENDENCIES grasp_server approach_planner robot_driver pick_client)
 endif()

@@ -1,16 +1,20 @@
 # Parameters of the grasp_server node (private namespace). Units: metres, seconds.
-# Change at run time: `rosparam set /grasp_server/<name> <value>` (or `rosparam load` a file),
-# then `rosservice call /grasp_server/reload_parameters` (invalid values are refused).
+# These are also the node's built-in defaults: `rosrun haf_grasp grasp_server` without this file
+# runs on exactly these values (and logs which ones it took by default).
+# Change at run time (all but cloud_topic): dynamic_reconfigure (cfg/GraspServer.cfg),
+#   rosrun dynamic_reconfigure dynparam set /grasp_server max_grasps 3
+# or `rosparam set /grasp_server/<name> <value>` then `rosservice call /grasp_server/reload_parameters`.
+# Invalid values are refused; a change during a goal applies from the next goal.
 
-# REQUIRED. Default grasp frame: z axis = table normal (up), table top at z = 0. Goals with an
-# empty grasp_frame use it; clouds in other frames are transformed into it with tf2.
+# Default grasp frame: z axis = table normal (up), table top at z = 0. Goals with an empty
+# grasp_frame use it; clouds in other frames are transformed into it with tf2.
 base_frame: base_link
 # [s] longest wait for the transform cloud frame -> grasp frame (then the goal aborts, TF_ERROR).
 tf_timeout: 0.5
 # Model folder (features.txt, range.txt, model.svm); "" = the package's data/model.
 model_dir: ""
 
-# Defaults for goals that leave the field zero/empty.
+# Defaults for goals that leave the field zero/empty (and for topic / PCD requests).
 profile: top                # top: 12 rolls, tilt 0; full: tilts 0/20/40 deg x widths 1, 1/2, 1/3
 max_grasps: 10              # grasps returned, best first
 search_size_x: 0.0          # [m] search area along the grasp frame x; 0 = automatic
@@ -21,9 +25,10 @@ max_opening_width: 0.10     # [m] fully open gripper (the model was trained for 
 threads: 0                  # detector worker threads; 0 = all cores
 use_prefilter: true         # classify through the model's first stage (prefilter.svm) when it has one
 
-# Topic and PCD-path inputs (goals carry their own max_time / threshold).
-max_time: 10.0              # [s] time budget; best-so-far after it
-quality_threshold: 0.0      # stop at this score (<= 0: search everything)
+max_time: 10.0              # [s] time budget of goals with max_time 0; best-so-far after it
+quality_threshold: 0.0      # goals with quality_threshold 0 stop at this score (0: search everything)
+
+# Topic and PCD-path inputs.
 cloud_topic: ""             # "" = off; else detect on every cloud on this topic (queue 1)
 cloud_fit_table: false      # topic / PCD input: estimate the table plane instead of using tf
 pcd_frame: ""               # frame of clouds read via ~pcd_path; "" = base_frame

@@ -1,6 +1,6 @@
 <!-- The approach_planner node (action plan_grasp). -->
 <launch>
-  <arg name="robot" default="" doc="default robot (config/robots/ROBOT); empty = goals must name one"/>
+  <arg name="robot" default="schunk_lwa" doc="default robot of goals (config/robots/ROBOT)"/>
   <arg name="table_frame" default="table" doc="planning frame: z = table normal, table top at z = 0"/>
   <arg name="max_time" default="10.0" doc="[s] default planning budget of a goal"/>
   <node pkg="haf_grasp" type="approach_planner" name="approach_planner" output="screen" required="true">

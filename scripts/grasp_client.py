@@ -80,9 +80,9 @@ def main():
     ap.add_argument('--frame', default='base_link', help='frame of the PCD points')
     ap.add_argument('--grasp-frame', default='', help='grasp frame (empty: server base_frame)')
     ap.add_argument('--fit-table', action='store_true', help='estimate the table plane instead of tf')
-    ap.add_argument('--profile', default='top', choices=['top', 'full'])
-    ap.add_argument('--max-grasps', type=int, default=5)
-    ap.add_argument('--max-time', type=float, default=10.0, help='[s]')
+    ap.add_argument('--profile', default='', choices=['', 'top', 'full'], help="empty: server's ~profile")
+    ap.add_argument('--max-grasps', type=int, default=0, help="0: server's ~max_grasps")
+    ap.add_argument('--max-time', type=float, default=0.0, help="[s]; 0: server's ~max_time")
     args = ap.parse_args(rospy.myargv()[1:])
 
     rospy.init_node('grasp_client_py', anonymous=True)
@@ -98,7 +98,7 @@ def main():
                           profile=args.profile, max_grasps=args.max_grasps,
                           max_time=rospy.Duration(args.max_time))
     client.send_goal(goal)
-    if not client.wait_for_result(rospy.Duration(args.max_time + 60.0)):
+    if not client.wait_for_result(rospy.Duration(args.max_time + 60.0 if args.max_time > 0 else 600.0)):
         client.cancel_goal()
         sys.exit('no result')
     result = client.get_result()

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <mutex>
 #include <thread>
 
@@ -365,7 +366,12 @@ DetectionResult GraspDetector::detect(const pcl::PointCloud<pcl::PointXYZ>& clou
   std::atomic<std::size_t> next{0};
   std::atomic<bool> timed_out{false}, threshold_hit{false};
   std::mutex timing_mutex, progress_mutex;
-  int finished = 0;
+  // Progress: each worker records a finished hypothesis (best score after the k-th one in
+  // best_after[k - 1], allocated once); the calling thread, which merges, reports them in order.
+  std::condition_variable progress_cv;
+  std::vector<double> best_after(progress ? hyps.size() : 0);
+  std::size_t finished = 0, running = 0;
+  std::atomic<bool> callback_failed{false};
   double best_score = 0.0;
   std::map<std::string, double> cpu;
   const bool use_threshold = params_.quality_threshold > 0.0;
@@ -379,7 +385,7 @@ DetectionResult GraspDetector::detect(const pcl::PointCloud<pcl::PointXYZ>& clou
         timed_out = true;
         break;
       }
-      if (threshold_hit) break;
+      if (threshold_hit || callback_failed) break;
       const std::size_t i = next.fetch_add(1);
       if (i >= hyps.size()) break;
       HypothesisGrids g = run(prep, hyps[i], &local);
@@ -390,23 +396,63 @@ DetectionResult GraspDetector::detect(const pcl::PointCloud<pcl::PointXYZ>& clou
         for (const Grasp& gr : picks[i])
           if (gr.score >= params_.quality_threshold) threshold_hit = true;
       if (progress) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        ++finished;
-        for (const Grasp& gr : picks[i]) best_score = std::max(best_score, gr.score);
-        progress(finished, static_cast<int>(hyps.size()), best_score);
+        {
+          std::lock_guard<std::mutex> lock(progress_mutex);
+          for (const Grasp& gr : picks[i]) best_score = std::max(best_score, gr.score);
+          best_after[finished++] = best_score;
+        }
+        progress_cv.notify_one();
       }
     }
-    std::lock_guard<std::mutex> lock(timing_mutex);
-    for (const auto& kv : local) cpu[kv.first] += kv.second;
+    {
+      std::lock_guard<std::mutex> lock(timing_mutex);
+      for (const auto& kv : local) cpu[kv.first] += kv.second;
+    }
+    if (progress) {
+      {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        --running;
+      }
+      progress_cv.notify_one();
+    }
+  };
+  // Reports every finished hypothesis, in order, on this thread until the workers are done.
+  auto report = [&]() {
+    const int total = static_cast<int>(hyps.size());
+    std::size_t reported = 0;
+    std::unique_lock<std::mutex> lock(progress_mutex);
+    for (;;) {
+      progress_cv.wait(lock, [&] { return reported < finished || running == 0; });
+      while (reported < finished) {
+        const double best = best_after[reported++];
+        lock.unlock();
+        progress(static_cast<int>(reported), total, best);
+        lock.lock();
+      }
+      if (running == 0) return;
+    }
   };
   unsigned hw = std::max(1u, std::thread::hardware_concurrency());
   const std::size_t nthreads =
       std::min<std::size_t>(params_.threads > 0 ? static_cast<std::size_t>(params_.threads) : hw,
                             hyps.size());
   std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < nthreads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  if (!progress) {
+    for (std::size_t t = 1; t < nthreads; ++t) pool.emplace_back(worker);
+    worker();
+    for (auto& t : pool) t.join();
+  } else {
+    running = nthreads;
+    for (std::size_t t = 0; t < nthreads; ++t) pool.emplace_back(worker);
+    try {
+      report();
+    } catch (...) {
+      callback_failed = true;
+      for (auto& t : pool) t.join();
+      throw;
+    }
+    for (auto& t : pool) t.join();
+  }
 
   struct Ranked {
     const Grasp* g;

@@ -29,9 +29,58 @@ std::string robotsDirOrDefault(const std::string& dir) {
   return dir.empty() ? std::string(HAF_GRASP_DEFAULT_ROBOTS_DIR) : dir;
 }
 
-template <typename T>
-void param(const ros::NodeHandle& pnh, const std::string& name, T& value) {
-  pnh.param(name, value, value);
+template <class T>
+void inRange(const std::string& name, T value, T lo, T hi) {
+  if (value >= lo && value <= hi) return;
+  std::ostringstream s;
+  s << "parameter " << name << " must be in [" << lo << ", " << hi << "] (got " << value << ")";
+  throw std::runtime_error(s.str());
+}
+
+ApproachPlannerConfig toConfig(const ApproachPlannerParameters& p) {
+  ApproachPlannerConfig c = ApproachPlannerConfig::__getDefault__();
+  c.robot = p.robot;
+  c.table_frame = p.table_frame;
+  c.tf_timeout = p.tf_timeout;
+  c.max_time = p.max_time;
+  c.max_grasps = p.max_grasps;
+  c.publish_markers = p.publish_markers;
+  c.robots_dir = p.robots_dir;
+  c.ompl_planner = p.planner.ompl_planner;
+  c.planning_time = p.planner.planning_time;
+  c.pre_grasp_distance = p.planner.pre_grasp_distance;
+  c.lift_height = p.planner.lift_height;
+  c.velocity_scale = p.planner.velocity_scale;
+  c.cartesian_speed = p.planner.cartesian_speed;
+  c.random_seed = static_cast<int>(p.planner.random_seed);
+  return c;
+}
+
+ApproachPlannerParameters fromConfig(const ApproachPlannerConfig& c, ApproachPlannerParameters p) {
+  p.robot = c.robot;
+  p.table_frame = c.table_frame;
+  p.tf_timeout = c.tf_timeout;
+  p.max_time = c.max_time;
+  p.max_grasps = c.max_grasps;
+  p.publish_markers = c.publish_markers;
+  p.robots_dir = c.robots_dir;
+  p.planner.ompl_planner = c.ompl_planner;
+  p.planner.planning_time = c.planning_time;
+  p.planner.pre_grasp_distance = c.pre_grasp_distance;
+  p.planner.lift_height = c.lift_height;
+  p.planner.velocity_scale = c.velocity_scale;
+  p.planner.cartesian_speed = c.cartesian_speed;
+  p.planner.random_seed = static_cast<unsigned int>(std::max(0, c.random_seed));
+  return p;
+}
+
+/// The parameters whose change makes the cached planners stale.
+bool samePlanners(const ApproachPlannerParameters& a, const ApproachPlannerParameters& b) {
+  const ApproachPlannerConfig x = toConfig(a), y = toConfig(b);
+  return x.robots_dir == y.robots_dir && x.ompl_planner == y.ompl_planner && x.planning_time == y.planning_time &&
+         x.pre_grasp_distance == y.pre_grasp_distance && x.lift_height == y.lift_height &&
+         x.velocity_scale == y.velocity_scale && x.cartesian_speed == y.cartesian_speed &&
+         x.random_seed == y.random_seed;
 }
 
 uint8_t toStatus(planning::PlanStatus s) {
@@ -119,49 +168,72 @@ std::vector<std::vector<Eigen::Vector3d>> tcpPaths(const planning::Planner& plan
 
 }  // namespace
 
-ApproachPlannerParameters ApproachPlannerParameters::read(const ros::NodeHandle& pnh) {
-  ApproachPlannerParameters p;
-  param(pnh, "robot", p.robot);
-  param(pnh, "robots_dir", p.robots_dir);
-  param(pnh, "table_frame", p.table_frame);
-  param(pnh, "tf_timeout", p.tf_timeout);
-  param(pnh, "max_time", p.max_time);
-  param(pnh, "publish_markers", p.publish_markers);
-  param(pnh, "ompl_planner", p.planner.ompl_planner);
-  param(pnh, "planning_time", p.planner.planning_time);
-  param(pnh, "pre_grasp_distance", p.planner.pre_grasp_distance);
-  param(pnh, "lift_height", p.planner.lift_height);
-  param(pnh, "velocity_scale", p.planner.velocity_scale);
-  param(pnh, "cartesian_speed", p.planner.cartesian_speed);
-  int seed = static_cast<int>(p.planner.random_seed);
-  param(pnh, "random_seed", seed);
-  if (seed < 0) throw std::runtime_error("parameter random_seed must be >= 0 (got " + std::to_string(seed) + ")");
-  p.planner.random_seed = static_cast<unsigned int>(seed);
-  if (p.table_frame.empty()) throw std::runtime_error("parameter table_frame must not be empty");
-  if (!(p.tf_timeout > 0.0)) throw std::runtime_error("parameter tf_timeout must be > 0 s");
-  if (!(p.max_time > 0.0)) throw std::runtime_error("parameter max_time must be > 0 s");
-  // The goal's budget is enforced here (watchdog); the planner's own limit is only a backstop.
-  p.planner.total_time = 3600.0;
-  try {
-    p.planner.validate();
-  } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(std::string("planner parameter: ") + e.what());
-  }
+planning::PlannerParameters ApproachPlannerParameters::nodePlannerDefaults() {
+  planning::PlannerParameters p;
+  p.total_time = 3600.0;  // the goal's budget is enforced by the node's watchdog
+  p.max_grasps = 0;       // the node cuts the goal's list (goal max_grasps, else ~max_grasps)
   return p;
 }
 
-ApproachPlanner::ApproachPlanner(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : nh_(nh), pnh_(pnh), params_(ApproachPlannerParameters::read(pnh)), tf_listener_(tf_buffer_) {
+void ApproachPlannerParameters::validate() const {
+  using Config = ApproachPlannerConfig;
+  const Config& lo = Config::__getMin__();
+  const Config& hi = Config::__getMax__();
+  if (table_frame.empty()) throw std::runtime_error("parameter table_frame must not be empty");
+  inRange("tf_timeout", tf_timeout, lo.tf_timeout, hi.tf_timeout);
+  inRange("max_time", max_time, lo.max_time, hi.max_time);
+  inRange("max_grasps", max_grasps, lo.max_grasps, hi.max_grasps);
+  inRange("planning_time", planner.planning_time, lo.planning_time, hi.planning_time);
+  inRange("pre_grasp_distance", planner.pre_grasp_distance, lo.pre_grasp_distance, hi.pre_grasp_distance);
+  inRange("lift_height", planner.lift_height, lo.lift_height, hi.lift_height);
+  inRange("velocity_scale", planner.velocity_scale, lo.velocity_scale, hi.velocity_scale);
+  inRange("cartesian_speed", planner.cartesian_speed, lo.cartesian_speed, hi.cartesian_speed);
+  try {
+    planner.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("planner parameter: ") + e.what());
+  }
+}
+
+ApproachPlannerParameters ApproachPlannerParameters::read(const ros::NodeHandle& pnh, ParamReader* reader) {
+  ApproachPlannerParameters p;
+  ParamReader local(pnh);
+  ParamReader& r = reader ? *reader : local;
+  r.get("robot", p.robot);
+  r.get("robots_dir", p.robots_dir);
+  r.get("table_frame", p.table_frame);
+  r.get("tf_timeout", p.tf_timeout);
+  r.get("max_time", p.max_time);
+  r.get("max_grasps", p.max_grasps);
+  r.get("publish_markers", p.publish_markers);
+  r.get("ompl_planner", p.planner.ompl_planner);
+  r.get("planning_time", p.planner.planning_time);
+  r.get("pre_grasp_distance", p.planner.pre_grasp_distance);
+  r.get("lift_height", p.planner.lift_height);
+  r.get("velocity_scale", p.planner.velocity_scale);
+  r.get("cartesian_speed", p.planner.cartesian_speed);
+  int seed = static_cast<int>(p.planner.random_seed);
+  r.get("random_seed", seed);
+  if (seed < 0) throw std::runtime_error("parameter random_seed must be >= 0 (got " + std::to_string(seed) + ")");
+  p.planner.random_seed = static_cast<unsigned int>(seed);
+  p.validate();
+  return p;
+}
+
+ApproachPlanner::ApproachPlanner(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), tf_listener_(tf_buffer_) {
+  ParamReader reader(pnh_);
+  params_ = ApproachPlannerParameters::read(pnh_, &reader);
+  ROS_INFO_STREAM("approach_planner: " << reader.summary());
   const std::string dir = robotsDirOrDefault(params_.robots_dir);
   std::string known;
   for (const auto& r : planning::listRobots(dir)) known += (known.empty() ? "" : ", ") + r;
   ROS_INFO_STREAM("approach_planner: robots in " << dir << ": " << (known.empty() ? "none" : known)
                                                  << "; default robot '" << params_.robot << "', table frame "
-                                                 << params_.table_frame);
+                                                 << params_.table_frame << ", max_time " << params_.max_time << " s");
   if (!params_.robot.empty()) {
     try {
-      planner(params_.robot);  // load early: a broken default robot shows up at start
-    } catch (const planning::RobotModelError& e) {
+      planner(params_.robot, snapshot());  // load early: a broken default robot shows up at start
+    } catch (const std::exception& e) {
       ROS_ERROR_STREAM("approach_planner: default robot: " << e.what());
     }
   }
@@ -169,8 +241,38 @@ ApproachPlanner::ApproachPlanner(ros::NodeHandle nh, ros::NodeHandle pnh)
   server_ = std::make_unique<ActionServer>(nh_, "plan_grasp", [this](const PlanGraspGoalConstPtr& g) { execute(g); },
                                            false);
   server_->registerPreemptCallback([this] { cancel_ = true; });
+  reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<ApproachPlannerConfig>>(reconfigure_mutex_, pnh_);
+  reconfigure_server_->updateConfig(toConfig(params_));
+  reconfigure_server_->setCallback([this](ApproachPlannerConfig& c, uint32_t level) { reconfigure(c, level); });
   server_->start();
-  ROS_INFO_STREAM("approach_planner: serving " << nh_.resolveName("plan_grasp"));
+  ROS_INFO_STREAM("approach_planner: serving " << nh_.resolveName("plan_grasp") << "; parameters: dynamic_reconfigure on "
+                                               << pnh_.getNamespace());
+}
+
+ApproachPlanner::Snapshot ApproachPlanner::snapshot() {
+  std::lock_guard<std::mutex> lock(params_mutex_);
+  return Snapshot{params_, generation_};
+}
+
+void ApproachPlanner::reconfigure(ApproachPlannerConfig& config, uint32_t) {
+  std::lock_guard<std::mutex> lock(params_mutex_);
+  try {
+    const ApproachPlannerParameters p = fromConfig(config, params_);
+    p.validate();
+    if (!samePlanners(p, params_)) {
+      planners_.clear();
+      ++generation_;
+    }
+    params_ = p;
+    if (reconfigured_once_)  // the initial call from setCallback only repeats the start-up values
+      ROS_INFO_STREAM("approach_planner: reconfigured (robot '" << p.robot << "', max_time " << p.max_time
+                                                              << " s, ompl_planner " << p.planner.ompl_planner
+                                                              << "); applies from the next goal");
+  } catch (const std::exception& e) {
+    ROS_ERROR_STREAM("approach_planner: reconfigure refused, parameters not changed: " << e.what());
+    config = toConfig(params_);
+  }
+  reconfigured_once_ = true;
 }
 
 ApproachPlanner::~ApproachPlanner() {
@@ -178,12 +280,13 @@ ApproachPlanner::~ApproachPlanner() {
   if (server_) server_->shutdown();
 }
 
-std::shared_ptr<const planning::Planner> ApproachPlanner::planner(const std::string& robot) {
+std::shared_ptr<const planning::Planner> ApproachPlanner::planner(const std::string& robot, const Snapshot& snap) {
+  const ApproachPlannerParameters& params = snap.params;
   const bool is_path = robot.find('/') != std::string::npos;
   if (!is_path) {
-    std::lock_guard<std::mutex> lock(cache_mutex_);
+    std::lock_guard<std::mutex> lock(params_mutex_);
     const auto it = planners_.find(robot);
-    if (it != planners_.end()) return it->second;
+    if (it != planners_.end() && snap.generation == generation_) return it->second;
   }
   planning::RobotModel model;
   if (is_path) {
@@ -192,12 +295,12 @@ std::shared_ptr<const planning::Planner> ApproachPlanner::planner(const std::str
     const std::string name = dir.substr(dir.find_last_of('/') + 1);
     model = planning::loadRobotModelFiles(name, dir + "/robot.urdf", dir + "/robot.yaml");
   } else {
-    model = planning::loadRobotModel(robotsDirOrDefault(params_.robots_dir), robot);
+    model = planning::loadRobotModel(robotsDirOrDefault(params.robots_dir), robot);
   }
-  auto p = std::make_shared<const planning::Planner>(std::move(model), params_.planner);
+  auto p = std::make_shared<const planning::Planner>(std::move(model), params.planner);
   if (!is_path) {
-    std::lock_guard<std::mutex> lock(cache_mutex_);
-    planners_[robot] = p;
+    std::lock_guard<std::mutex> lock(params_mutex_);
+    if (snap.generation == generation_) planners_[robot] = p;  // not if the parameters changed meanwhile
   }
   return p;
 }
@@ -205,13 +308,23 @@ std::shared_ptr<const planning::Planner> ApproachPlanner::planner(const std::str
 PlanGraspResult ApproachPlanner::plan(const PlanGraspGoal& goal, std::atomic<bool>* cancel) {
   PlanGraspResult r;
   const auto start = std::chrono::steady_clock::now();
+  const Snapshot snap = snapshot();  // a reconfigure during this goal applies to the next one
+  const ApproachPlannerParameters& params = snap.params;
   try {
+    // --- goal fields ---
+    const double goal_time = goal.max_time.toSec();
+    if (goal_time < 0.0) {
+      std::ostringstream s;
+      s << "max_time must be >= 0 s (0 = the planner's ~max_time, " << params.max_time << " s; got " << goal_time
+        << " s)";
+      throw Abort(PlanGraspResult::INVALID_INPUT, s.str());
+    }
     // --- robot ---
-    const std::string robot = goal.robot.empty() ? params_.robot : goal.robot;
+    const std::string robot = goal.robot.empty() ? params.robot : goal.robot;
     if (robot.empty()) throw Abort(PlanGraspResult::INVALID_INPUT, "no robot: set the goal's robot or ~robot");
     std::shared_ptr<const planning::Planner> pl;
     try {
-      pl = planner(robot);
+      pl = planner(robot, snap);
     } catch (const planning::RobotModelError& e) {
       if (e.code() == planning::RobotModelError::Code::kUnknownRobot)
         throw Abort(PlanGraspResult::UNKNOWN_ROBOT, e.what());  // names the known robots
@@ -222,7 +335,7 @@ PlanGraspResult ApproachPlanner::plan(const PlanGraspGoal& goal, std::atomic<boo
     const planning::RobotModel& model = pl->robot();
 
     // --- frames ---
-    const std::string table = goal.table_frame.empty() ? params_.table_frame : goal.table_frame;
+    const std::string table = goal.table_frame.empty() ? params.table_frame : goal.table_frame;
     std_msgs::Header th;
     th.frame_id = table;
     auto tableFrom = [&](const std_msgs::Header& h, const std::string& what) -> Eigen::Isometry3d {
@@ -230,11 +343,11 @@ PlanGraspResult ApproachPlanner::plan(const PlanGraspGoal& goal, std::atomic<boo
       if (h.frame_id == table) return Eigen::Isometry3d::Identity();
       try {
         return tf2::transformToEigen(
-            tf_buffer_.lookupTransform(table, h.frame_id, h.stamp, ros::Duration(params_.tf_timeout)));
+            tf_buffer_.lookupTransform(table, h.frame_id, h.stamp, ros::Duration(params.tf_timeout)));
       } catch (const tf2::TransformException& e) {
         std::ostringstream s;
         s << "no transform from " << what << " frame '" << h.frame_id << "' to table frame '" << table << "' within "
-          << params_.tf_timeout << " s: " << e.what();
+          << params.tf_timeout << " s: " << e.what();
         throw Abort(PlanGraspResult::TF_ERROR, s.str());
       }
     };
@@ -258,8 +371,8 @@ PlanGraspResult ApproachPlanner::plan(const PlanGraspGoal& goal, std::atomic<boo
 
     // --- grasps ---
     if (goal.grasps.empty()) throw Abort(PlanGraspResult::INVALID_INPUT, "the goal has no grasps");
-    const std::size_t n = goal.max_grasps > 0 ? std::min<std::size_t>(goal.max_grasps, goal.grasps.size())
-                                              : goal.grasps.size();
+    const std::size_t limit = goal.max_grasps > 0 ? goal.max_grasps : static_cast<std::size_t>(params.max_grasps);
+    const std::size_t n = limit > 0 ? std::min(limit, goal.grasps.size()) : goal.grasps.size();
     for (std::size_t i = 0; i < n; ++i) {
       const GraspMsg& m = goal.grasps[i];
       const Grasp g = ros_conversions::graspFromMessage(m);
@@ -285,7 +398,7 @@ PlanGraspResult ApproachPlanner::plan(const PlanGraspGoal& goal, std::atomic<boo
     }
 
     // --- plan ---
-    const double budget = goal.max_time.toSec() > 0.0 ? goal.max_time.toSec() : params_.max_time;
+    const double budget = goal_time > 0.0 ? goal_time : params.max_time;
     std::atomic<bool> stop{false};
     planning::PlanResult pr;
     bool preempted = false;
@@ -370,18 +483,19 @@ void ApproachPlanner::execute(const PlanGraspGoalConstPtr& goal) {
   fb.stage = "planning";
   fb.grasp_index = 0;
   server_->publishFeedback(fb);
+  const Snapshot snap = snapshot();
   const PlanGraspResult r = plan(*goal, &cancel_);
   fb.stage = "done";
   fb.grasp_index = r.grasp_index;
   server_->publishFeedback(fb);
-  if (params_.publish_markers) {
+  if (snap.params.publish_markers) {
     std_msgs::Header h;
-    h.frame_id = goal->table_frame.empty() ? params_.table_frame : goal->table_frame;
+    h.frame_id = goal->table_frame.empty() ? snap.params.table_frame : goal->table_frame;
     h.stamp = ros::Time::now();
     std::vector<std::vector<Eigen::Vector3d>> paths;
     if (r.status == PlanGraspResult::OK) {
       try {
-        paths = tcpPaths(*planner(goal->robot.empty() ? params_.robot : goal->robot), r);
+        paths = tcpPaths(*planner(goal->robot.empty() ? snap.params.robot : goal->robot, snap), r);
       } catch (const std::exception& e) {
         ROS_WARN_STREAM("approach_planner: no TCP path markers: " << e.what());
       }

@@ -32,6 +32,54 @@ std::string modelDirOrDefault(const std::string& dir) {
   return dir.empty() ? std::string(HAF_GRASP_DEFAULT_MODEL_DIR) : dir;
 }
 
+GraspServerConfig toConfig(const ServerParameters& p) {
+  GraspServerConfig c = GraspServerConfig::__getDefault__();
+  c.base_frame = p.base_frame;
+  c.tf_timeout = p.tf_timeout;
+  c.pcd_frame = p.pcd_frame;
+  c.cloud_fit_table = p.cloud_fit_table;
+  c.profile = p.profile;
+  c.max_grasps = p.max_grasps;
+  c.max_time = p.max_time;
+  c.quality_threshold = p.quality_threshold;
+  c.search_size_x = p.search_size_x;
+  c.search_size_y = p.search_size_y;
+  c.max_auto_search_size = p.max_auto_search_size;
+  c.min_center_height = p.min_center_height;
+  c.max_opening_width = p.max_opening_width;
+  c.threads = p.threads;
+  c.model_dir = p.model_dir;
+  c.use_prefilter = p.use_prefilter;
+  c.publish_markers = p.publish_markers;
+  c.marker_grippers = p.markers.grippers;
+  c.marker_bar_height_per_unit = p.markers.bar_height_per_unit;
+  return c;
+}
+
+/// `p` with the run-time parameters of `c` (the others, e.g. cloud_topic, kept).
+ServerParameters fromConfig(const GraspServerConfig& c, ServerParameters p) {
+  p.base_frame = c.base_frame;
+  p.tf_timeout = c.tf_timeout;
+  p.pcd_frame = c.pcd_frame;
+  p.cloud_fit_table = c.cloud_fit_table;
+  p.profile = c.profile;
+  p.max_grasps = c.max_grasps;
+  p.max_time = c.max_time;
+  p.quality_threshold = c.quality_threshold;
+  p.search_size_x = c.search_size_x;
+  p.search_size_y = c.search_size_y;
+  p.max_auto_search_size = c.max_auto_search_size;
+  p.min_center_height = c.min_center_height;
+  p.max_opening_width = c.max_opening_width;
+  p.threads = c.threads;
+  p.model_dir = c.model_dir;
+  p.use_prefilter = c.use_prefilter;
+  p.publish_markers = c.publish_markers;
+  p.markers.grippers = c.marker_grippers;
+  p.markers.bar_height_per_unit = c.marker_bar_height_per_unit;
+  return p;
+}
+
 DetectorParameters detectorParameters(const CalcGraspsGoal& goal, const ServerParameters& sp) {
   const std::string profile = goal.profile.empty() ? sp.profile : goal.profile;
   if (profile != "top" && profile != "full")
@@ -73,13 +121,15 @@ DetectorParameters detectorParameters(const CalcGraspsGoal& goal, const ServerPa
     p.search_size = Eigen::Vector2d(sp.search_size_x, sp.search_size_y);
   }
   const double max_time = goal.max_time.toSec();
-  if (!(max_time > 0.0)) {
+  if (max_time < 0.0) {
     std::ostringstream s;
-    s << "max_time must be > 0 s (got " << max_time << " s)";
+    s << "max_time must be >= 0 s (0 = the server's ~max_time, " << sp.max_time << " s; got " << max_time << " s)";
     throw BadGoal(s.str());
   }
-  p.max_time = max_time;
-  p.quality_threshold = goal.quality_threshold;
+  p.max_time = max_time > 0.0 ? max_time : sp.max_time;
+  if (!std::isfinite(goal.quality_threshold)) throw BadGoal("quality_threshold is not finite");
+  // 0 = the server's ~quality_threshold; < 0 = off for this goal.
+  p.quality_threshold = goal.quality_threshold != 0.0f ? goal.quality_threshold : sp.quality_threshold;
   p.max_auto_search_size = sp.max_auto_search_size;
   p.min_center_height = sp.min_center_height;
   p.max_opening_width = sp.max_opening_width;
@@ -114,11 +164,15 @@ std::shared_ptr<const GraspServer::Model> GraspServer::loadModel(const std::stri
 }
 
 GraspServer::GraspServer(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : nh_(nh), pnh_(pnh), params_(ServerParameters::read(pnh)), tf_listener_(tf_buffer_) {
+    : nh_(nh), pnh_(pnh), tf_listener_(tf_buffer_) {
+  ParamReader reader(pnh_);
+  params_ = ServerParameters::read(pnh_, &reader);
+  ROS_INFO_STREAM("grasp_server: " << reader.summary());
   model_ = loadModel(params_.model_dir, params_.use_prefilter);
   ROS_INFO_STREAM("grasp_server: model " << modelDirOrDefault(params_.model_dir) << " ("
                                          << model_->features.size() << " features), base_frame "
-                                         << params_.base_frame);
+                                         << params_.base_frame << ", profile " << params_.profile << ", max_time "
+                                         << params_.max_time << " s");
   markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
   best_pub_ = pnh_.advertise<GraspMsg>("best_grasp", 1, true);
   result_pub_ = pnh_.advertise<CalcGraspsResult>("result", 1, true);
@@ -139,8 +193,16 @@ GraspServer::GraspServer(ros::NodeHandle nh, ros::NodeHandle pnh)
   server_ = std::make_unique<ActionServer>(nh_, "calc_grasps",
                                            [this](const CalcGraspsGoalConstPtr& g) { execute(g); }, false);
   server_->registerPreemptCallback([this] { preemptRequested(); });
+
+  // dynamic_reconfigure: starts from the parameters read above (the server writes them all back
+  // to the parameter server, so `rosparam get` shows the values in use).
+  reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<GraspServerConfig>>(reconfigure_mutex_, pnh_);
+  reconfigure_server_->updateConfig(toConfig(params_));
+  reconfigure_server_->setCallback([this](GraspServerConfig& c, uint32_t level) { reconfigure(c, level); });
+
   server_->start();
-  ROS_INFO_STREAM("grasp_server: serving " << nh_.resolveName("calc_grasps"));
+  ROS_INFO_STREAM("grasp_server: serving " << nh_.resolveName("calc_grasps") << "; parameters: dynamic_reconfigure on "
+                                           << pnh_.getNamespace());
 }
 
 GraspServer::~GraspServer() {
@@ -299,21 +361,25 @@ void GraspServer::execute(const CalcGraspsGoalConstPtr& goal) {
   fb.progress = 0.0f;
   fb.best_score = 0.0f;
   server_->publishFeedback(fb);
-  // Feedback while the search runs: at every further tenth of the hypotheses.
+  // Feedback while the search runs, at every further tenth of the hypotheses. The detector
+  // reports each finished hypothesis in order on this (the goal's) thread.
   int last_tenth = 0;
   const ProgressCallback progress = [&](int done, int total, double best) {
     const int tenth = total > 0 ? 10 * done / total : 10;
     if (tenth <= last_tenth || done == total) return;  // the final one is sent below
     last_tenth = tenth;
-    CalcGraspsFeedback f;
-    f.progress = static_cast<float>(done) / static_cast<float>(total);
-    f.best_score = static_cast<float>(best);
-    server_->publishFeedback(f);
+    fb.progress = static_cast<float>(done) / static_cast<float>(total);
+    fb.best_score = static_cast<float>(best);
+    fb.hypotheses_done = static_cast<uint32_t>(done);
+    fb.hypotheses_total = static_cast<uint32_t>(total);
+    server_->publishFeedback(fb);
   };
   Outcome o = calculate(*goal, &cancel_, progress);
   const CalcGraspsResult& r = o.result;
   fb.progress = r.hypotheses_total > 0 ? static_cast<float>(r.hypotheses_done) / r.hypotheses_total : 1.0f;
   fb.best_score = r.grasps.empty() ? 0.0f : r.grasps.front().score;
+  fb.hypotheses_done = r.hypotheses_done;
+  fb.hypotheses_total = r.hypotheses_total;
   if (o.detected) server_->publishFeedback(fb);
   publish(o);
   switch (r.status) {
@@ -368,7 +434,7 @@ void GraspServer::pcdCallback(const std_msgs::StringConstPtr& msg) {
   Outcome o;
   try {
     std_msgs::Header h;
-    h.frame_id = p.pcd_frame;
+    h.frame_id = p.pcdFrame();
     goal.cloud = ros_conversions::cloudToMessage(loadCloud(msg->data), h);
     o = calculate(goal, nullptr);
   } catch (const CloudReadError& e) {
@@ -379,22 +445,58 @@ void GraspServer::pcdCallback(const std_msgs::StringConstPtr& msg) {
   publish(o);
 }
 
+void GraspServer::apply(ServerParameters p) {
+  p.validate();
+  std::shared_ptr<const Model> model;
+  ServerParameters old;
+  {
+    std::lock_guard<std::mutex> lock(config_mutex_);
+    model = model_;
+    old = params_;
+  }
+  if (p.model_dir != model->dir || p.use_prefilter != model->use_prefilter) {
+    model = loadModel(p.model_dir, p.use_prefilter);
+    ROS_INFO_STREAM("grasp_server: model " << modelDirOrDefault(p.model_dir) << " loaded ("
+                                           << model->features.size() << " features)");
+  }
+  if (p.cloud_topic != old.cloud_topic) {
+    ROS_WARN("grasp_server: cloud_topic changes take effect after a restart");
+    p.cloud_topic = old.cloud_topic;
+  }
+  std::lock_guard<std::mutex> lock(config_mutex_);
+  params_ = p;
+  model_ = model;
+}
+
+void GraspServer::reconfigure(GraspServerConfig& config, uint32_t) {
+  ServerParameters current;
+  {
+    std::lock_guard<std::mutex> lock(config_mutex_);
+    current = params_;
+  }
+  try {
+    apply(fromConfig(config, current));
+    if (reconfigured_once_)  // the initial call from setCallback only repeats the start-up values
+      ROS_INFO_STREAM("grasp_server: reconfigured (profile " << config.profile << ", max_grasps " << config.max_grasps
+                                                           << ", max_time " << config.max_time
+                                                           << " s, quality_threshold " << config.quality_threshold
+                                                           << "); applies from the next goal");
+  } catch (const std::exception& e) {
+    ROS_ERROR_STREAM("grasp_server: reconfigure refused, parameters not changed: " << e.what());
+    config = toConfig(current);  // dynamic_reconfigure reports (and stores) the values kept
+  }
+  reconfigured_once_ = true;
+}
+
 bool GraspServer::reloadParameters(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
   try {
-    ServerParameters p = ServerParameters::read(pnh_);
-    std::shared_ptr<const Model> model;
+    apply(ServerParameters::read(pnh_));
+    ServerParameters p;
     {
       std::lock_guard<std::mutex> lock(config_mutex_);
-      model = model_;
+      p = params_;
     }
-    if (p.model_dir != model->dir || p.use_prefilter != model->use_prefilter)
-      model = loadModel(p.model_dir, p.use_prefilter);
-    if (p.cloud_topic != params_.cloud_topic)
-      ROS_WARN("grasp_server: cloud_topic changes take effect after a restart");
-    p.cloud_topic = params_.cloud_topic;
-    std::lock_guard<std::mutex> lock(config_mutex_);
-    params_ = p;
-    model_ = model;
+    reconfigure_server_->updateConfig(toConfig(p));  // dynamic_reconfigure clients see the new values
     res.success = true;
     res.message = "parameters reloaded";
   } catch (const std::exception& e) {

@@ -1,57 +1,82 @@
 #include "haf_grasp/ros/parameters.hpp"
 
-#include <stdexcept>
+#include <haf_grasp/GraspServerConfig.h>
+
+#include <cmath>
 
 namespace haf_grasp {
 
 namespace {
 
+/// `value` must lie in the range cfg/GraspServer.cfg gives `name`.
 template <class T>
-void optional(const ros::NodeHandle& pnh, const std::string& name, T& value) {
-  if (pnh.hasParam(name) && !pnh.getParam(name, value))
-    throw std::runtime_error("parameter " + pnh.resolveName(name) + " has the wrong type");
-}
-
-void check(bool ok, const ros::NodeHandle& pnh, const std::string& name, const std::string& rule) {
-  if (!ok) throw std::runtime_error("parameter " + pnh.resolveName(name) + " " + rule);
+void inRange(const std::string& name, T value, T lo, T hi, const std::string& unit = "") {
+  if (value >= lo && value <= hi) return;
+  std::ostringstream s;
+  s << "parameter " << name << " must be in [" << lo << ", " << hi << "]" << unit << " (got " << value << ")";
+  throw std::runtime_error(s.str());
 }
 
 }  // namespace
 
-ServerParameters ServerParameters::read(const ros::NodeHandle& pnh) {
+std::string ParamReader::summary() const {
+  if (defaulted_.empty()) return "no defaults used";
+  std::string s = "defaults used: ";
+  for (std::size_t i = 0; i < defaulted_.size(); ++i) s += (i ? ", " : "") + defaulted_[i];
+  return s;
+}
+
+void ServerParameters::validate() const {
+  using Config = haf_grasp::GraspServerConfig;
+  const Config& lo = Config::__getMin__();
+  const Config& hi = Config::__getMax__();
+  if (base_frame.empty()) throw std::runtime_error("parameter base_frame must not be empty");
+  if (profile != "top" && profile != "full")
+    throw std::runtime_error("parameter profile must be 'top' or 'full' (got '" + profile + "')");
+  inRange("tf_timeout", tf_timeout, lo.tf_timeout, hi.tf_timeout, " s");
+  inRange("max_grasps", max_grasps, lo.max_grasps, hi.max_grasps);
+  inRange("max_time", max_time, lo.max_time, hi.max_time, " s");
+  inRange("quality_threshold", quality_threshold, lo.quality_threshold, hi.quality_threshold);
+  inRange("search_size_x", search_size_x, lo.search_size_x, hi.search_size_x, " m");
+  inRange("search_size_y", search_size_y, lo.search_size_y, hi.search_size_y, " m");
+  inRange("max_auto_search_size", max_auto_search_size, lo.max_auto_search_size, hi.max_auto_search_size, " m");
+  inRange("min_center_height", min_center_height, lo.min_center_height, hi.min_center_height, " m");
+  inRange("max_opening_width", max_opening_width, lo.max_opening_width, hi.max_opening_width, " m");
+  inRange("threads", threads, lo.threads, hi.threads);
+  inRange("marker_grippers", markers.grippers, lo.marker_grippers, hi.marker_grippers);
+  inRange("marker_bar_height_per_unit", markers.bar_height_per_unit, lo.marker_bar_height_per_unit,
+          hi.marker_bar_height_per_unit, " m");
+}
+
+ServerParameters ServerParameters::read(const ros::NodeHandle& pnh, ParamReader* reader) {
   ServerParameters p;
-  if (!pnh.getParam("base_frame", p.base_frame) || p.base_frame.empty())
-    throw std::runtime_error("required parameter " + pnh.resolveName("base_frame") +
-                             " is missing (load config/haf_grasp.yaml, see launch/grasp_server.launch)");
-  optional(pnh, "model_dir", p.model_dir);
-  optional(pnh, "tf_timeout", p.tf_timeout);
-  optional(pnh, "profile", p.profile);
-  optional(pnh, "max_grasps", p.max_grasps);
-  optional(pnh, "max_time", p.max_time);
-  optional(pnh, "quality_threshold", p.quality_threshold);
-  optional(pnh, "search_size_x", p.search_size_x);
-  optional(pnh, "search_size_y", p.search_size_y);
-  optional(pnh, "max_auto_search_size", p.max_auto_search_size);
-  optional(pnh, "min_center_height", p.min_center_height);
-  optional(pnh, "max_opening_width", p.max_opening_width);
-  optional(pnh, "threads", p.threads);
-  optional(pnh, "use_prefilter", p.use_prefilter);
-  optional(pnh, "cloud_topic", p.cloud_topic);
-  optional(pnh, "cloud_fit_table", p.cloud_fit_table);
-  optional(pnh, "pcd_frame", p.pcd_frame);
-  optional(pnh, "publish_markers", p.publish_markers);
-  optional(pnh, "marker_grippers", p.markers.grippers);
-  optional(pnh, "marker_bar_height_per_unit", p.markers.bar_height_per_unit);
-  check(p.tf_timeout >= 0.0, pnh, "tf_timeout", "must be >= 0 s");
-  check(p.profile == "top" || p.profile == "full", pnh, "profile", "must be 'top' or 'full'");
-  check(p.max_grasps >= 1, pnh, "max_grasps", "must be >= 1");
-  check(p.max_time > 0.0, pnh, "max_time", "must be > 0 s");
-  check(p.search_size_x >= 0.0 && p.search_size_y >= 0.0, pnh, "search_size_x/y", "must be >= 0 m");
-  check(p.max_auto_search_size > 0.0, pnh, "max_auto_search_size", "must be > 0 m");
-  check(p.max_opening_width > 0.0, pnh, "max_opening_width", "must be > 0 m");
-  check(p.threads >= 0, pnh, "threads", "must be >= 0");
-  check(p.markers.grippers >= 0, pnh, "marker_grippers", "must be >= 0");
-  if (p.pcd_frame.empty()) p.pcd_frame = p.base_frame;
+  ParamReader local(pnh);
+  ParamReader& r = reader ? *reader : local;
+  r.get("base_frame", p.base_frame);
+  r.get("model_dir", p.model_dir);
+  r.get("tf_timeout", p.tf_timeout);
+  r.get("profile", p.profile);
+  r.get("max_grasps", p.max_grasps);
+  r.get("max_time", p.max_time);
+  r.get("quality_threshold", p.quality_threshold);
+  r.get("search_size_x", p.search_size_x);
+  r.get("search_size_y", p.search_size_y);
+  r.get("max_auto_search_size", p.max_auto_search_size);
+  r.get("min_center_height", p.min_center_height);
+  r.get("max_opening_width", p.max_opening_width);
+  r.get("threads", p.threads);
+  r.get("use_prefilter", p.use_prefilter);
+  r.get("cloud_topic", p.cloud_topic);
+  r.get("cloud_fit_table", p.cloud_fit_table);
+  r.get("pcd_frame", p.pcd_frame);
+  r.get("publish_markers", p.publish_markers);
+  r.get("marker_grippers", p.markers.grippers);
+  r.get("marker_bar_height_per_unit", p.markers.bar_height_per_unit);
+  try {
+    p.validate();
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string(e.what()) + " (in " + pnh.getNamespace() + ")");
+  }
   return p;
 }
 

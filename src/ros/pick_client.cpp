@@ -30,23 +30,29 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 
 }  // namespace
 
-PickClient::PickClient(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
-  if (!pnh_.getParam("cloud", cloud_) || cloud_.empty())
-    throw std::runtime_error("parameter ~cloud is required (a .pcd path or a PointCloud2 topic)");
-  pnh_.param("cloud_frame", cloud_frame_, cloud_frame_);
-  pnh_.param("fit_table", fit_table_, fit_table_);
-  pnh_.param("table_frame", table_frame_, table_frame_);
-  pnh_.param("robot", robot_, robot_);
-  pnh_.param("profile", profile_, profile_);
-  pnh_.param("max_grasps", max_grasps_, max_grasps_);
-  pnh_.param("detect_time", detect_time_, detect_time_);
-  pnh_.param("plan_time", plan_time_, plan_time_);
-  pnh_.param("server_wait", server_wait_, server_wait_);
-  pnh_.param("wait", wait_, wait_);
-  pnh_.param("keep_alive", keep_alive_, keep_alive_);
+PickClient::PickClient(ros::NodeHandle nh, ros::NodeHandle pnh)
+    : nh_(nh), pnh_(pnh), cloud_(HAF_GRASP_DEMO_CLOUD) {
+  ParamReader r(pnh_);
+  r.get("cloud", cloud_);
+  r.get("cloud_frame", cloud_frame_);
+  r.get("fit_table", fit_table_);
+  r.get("table_frame", table_frame_);
+  r.get("robot", robot_);
+  r.get("profile", profile_);
+  r.get("max_grasps", max_grasps_);
+  r.get("detect_time", detect_time_);
+  r.get("plan_time", plan_time_);
+  r.get("server_wait", server_wait_);
+  r.get("wait", wait_);
+  r.get("keep_alive", keep_alive_);
+  ROS_INFO_STREAM("pick_client: " << r.summary());
+  if (cloud_.empty()) throw std::runtime_error("parameter ~cloud must not be empty (a .pcd path or a PointCloud2 topic)");
+  if (cloud_ == HAF_GRASP_DEMO_CLOUD)
+    ROS_WARN_STREAM("pick_client: no ~cloud given: picking in the bundled demo scene " << cloud_
+                                                                                     << " (points in " << table_frame_ << ")");
   if (table_frame_.empty()) throw std::runtime_error("parameter ~table_frame must not be empty");
-  if (max_grasps_ < 1) throw std::runtime_error("parameter ~max_grasps must be >= 1");
-  if (!(detect_time_ > 0.0)) throw std::runtime_error("parameter ~detect_time must be > 0 s");
+  if (max_grasps_ < 0) throw std::runtime_error("parameter ~max_grasps must be >= 0 (0 = grasp_server's ~max_grasps)");
+  if (!(detect_time_ >= 0.0)) throw std::runtime_error("parameter ~detect_time must be >= 0 s (0 = grasp_server's ~max_time)");
   if (!(plan_time_ >= 0.0)) throw std::runtime_error("parameter ~plan_time must be >= 0 s");
   cloud_pub_ = pnh_.advertise<sensor_msgs::PointCloud2>("cloud", 1, true);
 }
@@ -133,7 +139,7 @@ int PickClient::run() {
   dg.max_grasps = static_cast<uint32_t>(max_grasps_);
   dg.max_time = ros::Duration(detect_time_);
   detect.sendGoal(dg);
-  if (!detect.waitForResult(ros::Duration(detect_time_ + 30.0))) {
+  if (!detect.waitForResult(ros::Duration(detect_time_ > 0.0 ? detect_time_ + 30.0 : 300.0))) {
     detect.cancelGoal();
     return finish(kDetectFailed, "detect", "calc_grasps did not finish");
   }

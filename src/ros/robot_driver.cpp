@@ -34,21 +34,23 @@ uint8_t toStatus(driver::ExecuteStatus s) { return static_cast<uint8_t>(s); }
 
 }  // namespace
 
-RobotDriverParameters RobotDriverParameters::read(const ros::NodeHandle& pnh) {
+RobotDriverParameters RobotDriverParameters::read(const ros::NodeHandle& pnh, ParamReader* reader) {
   RobotDriverParameters p;
-  if (!pnh.getParam("robot", p.robot) || p.robot.empty())
-    throw std::runtime_error("parameter ~robot is required (e.g. schunk_lwa, pr2, kuka_lwr)");
-  pnh.param("robots_dir", p.robots_dir, p.robots_dir);
-  pnh.param("backend", p.backend, p.backend);
-  pnh.param("table_frame", p.table_frame, p.table_frame);
-  pnh.param("rate", p.rate, p.rate);
-  pnh.param("publish_base_tf", p.publish_base_tf, p.publish_base_tf);
-  pnh.param("start_tolerance", p.start_tolerance, p.start_tolerance);
-  pnh.param("gripper_speed", p.gripper_speed, p.gripper_speed);
-  pnh.param("gripper_timeout", p.gripper_timeout, p.gripper_timeout);
-  pnh.param("initial_joints", p.initial_joints, p.initial_joints);
-  pnh.param("initial_gripper_width", p.initial_gripper_width, p.initial_gripper_width);
-  pnh.param("interpolation", p.interpolation, p.interpolation);
+  ParamReader local(pnh);
+  ParamReader& r = reader ? *reader : local;
+  r.get("robot", p.robot);
+  r.get("robots_dir", p.robots_dir);
+  r.get("backend", p.backend);
+  r.get("table_frame", p.table_frame);
+  r.get("rate", p.rate);
+  r.get("publish_base_tf", p.publish_base_tf);
+  r.get("start_tolerance", p.start_tolerance);
+  r.get("gripper_speed", p.gripper_speed);
+  r.get("gripper_timeout", p.gripper_timeout);
+  r.get("initial_joints", p.initial_joints);
+  r.get("initial_gripper_width", p.initial_gripper_width);
+  r.get("interpolation", p.interpolation);
+  if (p.robot.empty()) throw std::runtime_error("parameter robot must not be empty (e.g. schunk_lwa, pr2, kuka_lwr)");
   if (p.interpolation != "linear" && p.interpolation != "cubic")
     throw std::runtime_error("parameter interpolation must be 'linear' or 'cubic' (got '" + p.interpolation + "')");
   if (!(p.rate > 0.0 && p.rate <= 1000.0)) throw std::runtime_error("parameter rate must be in (0, 1000] Hz");
@@ -60,7 +62,10 @@ RobotDriverParameters RobotDriverParameters::read(const ros::NodeHandle& pnh) {
 }
 
 RobotDriver::RobotDriver(ros::NodeHandle nh, ros::NodeHandle pnh)
-    : nh_(nh), pnh_(pnh), params_(RobotDriverParameters::read(pnh)), t0_(std::chrono::steady_clock::now()) {
+    : nh_(nh), pnh_(pnh), t0_(std::chrono::steady_clock::now()) {
+  ParamReader reader(pnh_);
+  params_ = RobotDriverParameters::read(pnh_, &reader);
+  ROS_INFO_STREAM("robot_driver: " << reader.summary());
   planning::RobotModel model = planning::loadRobotModel(robotsDirOrDefault(params_.robots_dir), params_.robot);
   std::unique_ptr<driver::DriverBackend> backend;
   if (params_.backend == "sim") {

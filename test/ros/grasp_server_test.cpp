@@ -27,6 +27,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <set>
 #include <sys/wait.h>
 #include <thread>
@@ -349,10 +350,21 @@ TEST(GraspServerBadInput, SearchAreaMissesCloud) {
   expectAbortThenRecover(g, CalcGraspsResult::BAD_INPUT, "search area");
 }
 
-TEST(GraspServerBadInput, ZeroMaxTime) {
+TEST(GraspServerBadInput, NegativeMaxTime) {
   CalcGraspsGoal g = goalFor(sceneMessage());
-  g.max_time = ros::Duration(0);
-  expectAbortThenRecover(g, CalcGraspsResult::BAD_INPUT, "max_time");
+  g.max_time = ros::Duration(-1.0);
+  expectAbortThenRecover(g, CalcGraspsResult::BAD_INPUT, "max_time must be >= 0 s");
+}
+
+TEST(GraspServer, ZeroFieldsUseTheParameters) {
+  CalcGraspsGoal g;
+  g.cloud = sceneMessage();
+  g.grasp_frame = kBaseFrame;  // max_time 0 = ~max_time, max_grasps 0 = ~max_grasps (10), profile "" = top
+  const Outcome o = runGoal(g);
+  EXPECT_EQ(State::SUCCEEDED, o.state.state_) << o.result.message;
+  EXPECT_EQ(CalcGraspsResult::OK, o.result.status) << o.result.message;
+  EXPECT_EQ(10u, o.result.grasps.size());
+  EXPECT_EQ(12u, o.result.hypotheses_total);
 }
 
 TEST(GraspServerBadInput, UnknownProfile) {
@@ -426,24 +438,36 @@ TEST(GraspServerTime, SecondGoalPreemptsTheFirst) {
 }
 
 TEST(GraspServer, FeedbackDuringTheSearch) {
-  std::vector<float> progress;
+  std::vector<haf_grasp::CalcGraspsFeedback> fbs;
+  std::mutex m;
   CalcGraspsGoal g = goalFor(sceneMessage());
   g.profile = "full";  // 180 hypotheses: feedback at every tenth
   client().sendGoal(g, Client::SimpleDoneCallback(), Client::SimpleActiveCallback(),
-                    [&](const haf_grasp::CalcGraspsFeedbackConstPtr& f) { progress.push_back(f->progress); });
+                    [&](const haf_grasp::CalcGraspsFeedbackConstPtr& f) {
+                      std::lock_guard<std::mutex> lock(m);
+                      fbs.push_back(*f);
+                    });
   ASSERT_TRUE(client().waitForResult(ros::Duration(60.0)));
   ASSERT_EQ(State::SUCCEEDED, client().getState().state_) << client().getResult()->message;
   ros::WallDuration(0.2).sleep();
+  std::lock_guard<std::mutex> lock(m);
   int intermediate = 0;
-  for (std::size_t i = 0; i < progress.size(); ++i) {
-    intermediate += progress[i] > 0.0f && progress[i] < 1.0f;
+  for (std::size_t i = 0; i < fbs.size(); ++i) {
+    const auto& f = fbs[i];
+    intermediate += f.progress > 0.0f && f.progress < 1.0f;
+    if (f.hypotheses_total > 0) {
+      EXPECT_EQ(180u, f.hypotheses_total);
+      EXPECT_FLOAT_EQ(static_cast<float>(f.hypotheses_done) / f.hypotheses_total, f.progress);
+    }
     if (i > 0) {
-      EXPECT_GE(progress[i], progress[i - 1]);
+      EXPECT_GT(f.progress, fbs[i - 1].progress) << "feedback " << i;
+      EXPECT_GE(f.best_score, fbs[i - 1].best_score) << "feedback " << i;
     }
   }
-  EXPECT_GE(intermediate, 5) << progress.size() << " feedback messages";
-  ASSERT_FALSE(progress.empty());
-  EXPECT_FLOAT_EQ(1.0f, progress.back());
+  EXPECT_GE(intermediate, 5) << fbs.size() << " feedback messages";
+  ASSERT_FALSE(fbs.empty());
+  EXPECT_FLOAT_EQ(1.0f, fbs.back().progress);
+  EXPECT_FLOAT_EQ(client().getResult()->grasps.front().score, fbs.back().best_score);
 }
 
 TEST(GraspServer, FeedbackAndApproachVector) {

@@ -441,7 +441,7 @@ TEST(PipelineBadInput, StartStateWithoutTheArmJoints) {
   expectPlanAbort(g, PlanGraspResult::INVALID_INPUT, robot().arm_joint_names.front());
 }
 
-// ---- driver start-up: a bad robot or backend is a one-line error and exit code 1 ----
+// ---- driver start-up: a bad (or empty) robot or backend is a one-line error and exit code 1 ----
 TEST(DriverStartup, UnknownRobotOrBackendExits) {
   const std::string bin = ROBOT_DRIVER_BIN;
   auto r = haf_grasp::test::runCommand(bin + " __name:=bad_driver_1 _robot:=no_such_robot", tempDir());
@@ -450,9 +450,9 @@ TEST(DriverStartup, UnknownRobotOrBackendExits) {
   r = haf_grasp::test::runCommand(bin + " __name:=bad_driver_2 _robot:=" + robotName() + " _backend:=fri", tempDir());
   EXPECT_EQ(1, r.code);
   EXPECT_NE(std::string::npos, (r.out + r.err).find("unknown backend 'fri' (available: sim)")) << r.out << r.err;
-  r = haf_grasp::test::runCommand(bin + " __name:=bad_driver_3", tempDir());
+  r = haf_grasp::test::runCommand(bin + " __name:=bad_driver_3 _robot:=''", tempDir());
   EXPECT_EQ(1, r.code);
-  EXPECT_NE(std::string::npos, (r.out + r.err).find("~robot is required")) << r.out << r.err;
+  EXPECT_NE(std::string::npos, (r.out + r.err).find("parameter robot must not be empty")) << r.out << r.err;
 }
 
 // ---- driver: refusals, preemption, gripper ----

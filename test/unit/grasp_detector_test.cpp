@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <thread>
 
 using namespace haf_grasp;
 
@@ -183,17 +184,40 @@ TEST(GraspDetector, ProgressReportsEveryHypothesisOnce) {
   p.threads = 2;
   std::vector<int> done;
   double last_best = 0.0;
-  const DetectionResult r = detector(p).detect(
-      boxScene(0.025, 0.075, 0.06, 0.0), nullptr, [&](int d, int total, double best) {
-        EXPECT_EQ(total, 12);
-        EXPECT_GE(best, last_best);
-        last_best = best;
-        done.push_back(d);
-      });
+  const std::thread::id caller = std::this_thread::get_id();
+  const auto scene = boxScene(0.025, 0.075, 0.06, 0.0);
+  const DetectionResult r = detector(p).detect(scene, nullptr, [&](int d, int total, double best) {
+    EXPECT_EQ(total, 12);
+    EXPECT_GE(best, last_best);
+    EXPECT_EQ(caller, std::this_thread::get_id()) << "progress must be reported on the calling thread";
+    last_best = best;
+    done.push_back(d);
+  });
   ASSERT_EQ(done.size(), 12u);
   for (int i = 0; i < 12; ++i) EXPECT_EQ(done[static_cast<std::size_t>(i)], i + 1);
   ASSERT_FALSE(r.grasps.empty());
   EXPECT_DOUBLE_EQ(last_best, r.grasps.front().score);
+  // The callback does not change the result.
+  const DetectionResult plain = detector(p).detect(scene);
+  ASSERT_EQ(plain.grasps.size(), r.grasps.size());
+  for (std::size_t i = 0; i < r.grasps.size(); ++i) {
+    EXPECT_DOUBLE_EQ(plain.grasps[i].score, r.grasps[i].score);
+    EXPECT_TRUE(plain.grasps[i].center.isApprox(r.grasps[i].center));
+  }
+  EXPECT_EQ(plain.hypotheses_done, r.hypotheses_done);
+}
+
+TEST(GraspDetector, ThrowingProgressCallbackStopsTheSearch) {
+  DetectorParameters p = DetectorParameters::full();
+  p.threads = 2;
+  int calls = 0;
+  EXPECT_THROW(detector(p).detect(boxScene(0.025, 0.075, 0.06, 0.0), nullptr,
+                                  [&](int, int, double) {
+                                    ++calls;
+                                    throw std::runtime_error("stop");
+                                  }),
+               std::runtime_error);
+  EXPECT_EQ(1, calls);
 }
 
 TEST(GraspDetector, QualityThresholdStopsEarly) {

@@ -102,8 +102,10 @@ struct DetectionResult {
   Hypothesis best_hypothesis;
 };
 
-/// Called after each finished hypothesis with (done, total, best score so far). Calls come
-/// from the search threads but never overlap; keep them cheap.
+/// Called once per finished hypothesis with (done, total, best score so far): done = 1, 2, ...
+/// in order, best score non-decreasing. The calls come from the thread that called detect()
+/// (which then only merges; the search runs on `threads` worker threads), never overlap and do
+/// not hold up the search. A callback that throws stops the search; detect() rethrows.
 using ProgressCallback = std::function<void(int done, int total, double best_score)>;
 
 /// The HAF/SHAF grasp detector. Immutable after construction; detect() may be called from

@@ -10,6 +10,8 @@
 #include "haf_grasp/ros/parameters.hpp"
 
 #include <actionlib/server/simple_action_server.h>
+#include <dynamic_reconfigure/server.h>
+#include <haf_grasp/GraspServerConfig.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -36,11 +38,16 @@ namespace haf_grasp {
 /// Topics: publishes ~markers (visualization_msgs/MarkerArray), ~best_grasp (haf_grasp/Grasp)
 /// and ~result (haf_grasp/CalcGraspsResult) for every detection; subscribes to ~pcd_path
 /// (std_msgs/String: detect on a PCD file) and, if ~cloud_topic is set, to that cloud topic.
-/// Service ~reload_parameters (std_srvs/Trigger) re-reads the private parameters (and the model
-/// if model_dir changed); invalid values are refused and the old ones kept.
+/// Parameters: every one has a default (ServerParameters, = config/haf_grasp.yaml); the node logs
+/// the ones it took by default. The run-time ones are served by dynamic_reconfigure
+/// (cfg/GraspServer.cfg: `rosrun dynamic_reconfigure dynparam set /grasp_server max_grasps 3`);
+/// each goal copies them when it starts, so a change during a goal applies to the next one.
+/// Invalid values are refused and the old ones kept. Service ~reload_parameters
+/// (std_srvs/Trigger) is a thin alias: it re-reads the private parameters from the parameter
+/// server and applies them like a reconfigure (reloading the model if model_dir changed).
 class GraspServer {
  public:
-  /// @throw std::runtime_error if a parameter is missing/invalid or the model cannot be loaded.
+  /// @throw std::runtime_error if a parameter is invalid or the model cannot be loaded.
   GraspServer(ros::NodeHandle nh, ros::NodeHandle pnh);
   ~GraspServer();
 
@@ -64,6 +71,10 @@ class GraspServer {
   void execute(const CalcGraspsGoalConstPtr& goal);
   void preemptRequested();
   bool reloadParameters(std_srvs::Trigger::Request& req, std_srvs::Trigger::Response& res);
+  /// Validates `p`, loads the model if its folder / prefilter changed, then makes `p` current.
+  /// @throw std::runtime_error (nothing changed).
+  void apply(ServerParameters p);
+  void reconfigure(GraspServerConfig& config, uint32_t level);
   void cloudCallback(const sensor_msgs::PointCloud2ConstPtr& msg);
   void pcdCallback(const std_msgs::StringConstPtr& msg);
   void publish(const Outcome& outcome);
@@ -84,6 +95,9 @@ class GraspServer {
   ros::Subscriber cloud_sub_, pcd_sub_;
   std::unique_ptr<ros::AsyncSpinner> topic_spinner_;
   std::unique_ptr<ActionServer> server_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<GraspServerConfig>> reconfigure_server_;
+  bool reconfigured_once_ = false;  // guarded by reconfigure_mutex_
 };
 
 }  // namespace haf_grasp

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "haf_grasp/ros/grasp_msg.hpp"
+#include "haf_grasp/ros/parameters.hpp"
 
 #include <Eigen/Geometry>
 #include <pcl/point_cloud.h>
@@ -17,12 +18,14 @@
 
 namespace haf_grasp {
 
-/// Private parameters: ~cloud (a .pcd path, or a PointCloud2 topic), ~cloud_frame (frame of a
-/// PCD's points; "" = ~table_frame), ~fit_table (false: the cloud frame is known to tf; true:
+/// Private parameters, each with a default (logged when used): ~cloud (a .pcd path, or a
+/// PointCloud2 topic; default the bundled data/demo/synthetic_scene.pcd), ~cloud_frame (frame of
+/// a PCD's points; "" = ~table_frame), ~fit_table (false: the cloud frame is known to tf; true:
 /// fit the table plane in the cloud and publish it as the static tf ~table_frame -> cloud frame),
-/// ~table_frame ("table"), ~robot ("" = the planner's default), ~profile ("top"),
-/// ~max_grasps (10), ~detect_time [s] (20), ~plan_time [s] (0 = the planner's max_time),
-/// ~server_wait [s] (30), ~wait [s] (10: topic input), ~keep_alive (false).
+/// ~table_frame ("table"), ~robot ("" = the planner's ~robot), ~profile ("" = the server's
+/// ~profile), ~max_grasps (0 = the server's ~max_grasps), ~detect_time [s] (0 = the server's
+/// ~max_time), ~plan_time [s] (0 = the planner's ~max_time), ~server_wait [s] (30), ~wait [s]
+/// (10: topic input), ~keep_alive (false).
 class PickClient {
  public:
   /// Exit codes of run().
@@ -40,10 +43,10 @@ class PickClient {
 
  private:
   ros::NodeHandle nh_, pnh_;
-  std::string cloud_, cloud_frame_, table_frame_ = "table", robot_, profile_ = "top";
+  std::string cloud_, cloud_frame_, table_frame_ = "table", robot_, profile_;
   bool fit_table_ = false, keep_alive_ = false;
-  int max_grasps_ = 10;
-  double detect_time_ = 20.0, plan_time_ = 0.0, server_wait_ = 30.0, wait_ = 10.0;
+  int max_grasps_ = 0;
+  double detect_time_ = 0.0, plan_time_ = 0.0, server_wait_ = 30.0, wait_ = 10.0;
   ros::Publisher cloud_pub_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
 };

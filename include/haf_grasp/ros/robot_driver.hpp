@@ -5,6 +5,7 @@
 #pragma once
 
 #include "haf_grasp/driver/driver.hpp"
+#include "haf_grasp/ros/parameters.hpp"
 
 #include <actionlib/server/simple_action_server.h>
 #include <haf_grasp/ExecuteTrajectoryAction.h>
@@ -22,14 +23,15 @@
 
 namespace haf_grasp {
 
-/// Private parameters (doc/pipeline.md): ~robot (REQUIRED), ~robots_dir ("" = the package's
+/// Private parameters (doc/pipeline.md), each with a default (the node logs the ones it took by
+/// default): ~robot ("schunk_lwa"), ~robots_dir ("" = the package's
 /// config/robots), ~backend ("sim"), ~rate [Hz] (100), ~table_frame ("table"),
 /// ~publish_base_tf (true: static tf table_frame -> the robot's base link from its YAML),
 /// ~start_tolerance [rad] (0.01), ~gripper_speed [m/s] (0.05, sim), ~gripper_timeout [s] (10),
 /// ~initial_joints (arm joints, [] = home), ~initial_gripper_width [m] (< 0 = open),
 /// ~interpolation ("linear": the planner's joint-space segments; "cubic": Hermite, sim).
 struct RobotDriverParameters {
-  std::string robot, robots_dir, backend = "sim", table_frame = "table";
+  std::string robot = "schunk_lwa", robots_dir, backend = "sim", table_frame = "table";
   double rate = 100.0;
   bool publish_base_tf = true;
   double start_tolerance = 0.01, gripper_speed = 0.05, gripper_timeout = 10.0;
@@ -37,8 +39,9 @@ struct RobotDriverParameters {
   double initial_gripper_width = -1.0;
   std::string interpolation = "linear";
 
-  /// @throw std::runtime_error naming the parameter if missing or invalid.
-  static RobotDriverParameters read(const ros::NodeHandle& pnh);
+  /// Parameters not set keep the defaults above and are listed in `reader->defaulted()`.
+  /// @throw std::runtime_error naming the parameter if it has the wrong type or is invalid.
+  static RobotDriverParameters read(const ros::NodeHandle& pnh, ParamReader* reader = nullptr);
 };
 
 /// Goal policy: one trajectory at a time (actionlib::SimpleActionServer). A cancel or a new goal
