@@ -45,6 +45,9 @@ float readValue(const uint8_t* p, const FieldReader& f) {
 }  // namespace
 
 pcl::PointCloud<pcl::PointXYZ> cloudFromMessage(const sensor_msgs::PointCloud2& msg) {
+  // No points and no data (e.g. a default-constructed message, which has no fields either):
+  // an empty cloud, which the callers report as such, not as a missing field.
+  if (static_cast<uint64_t>(msg.width) * msg.height == 0 && msg.data.empty()) return {};
   const FieldReader fx = findField(msg, "x"), fy = findField(msg, "y"), fz = findField(msg, "z");
   const bool host_big_endian = [] {
     const uint16_t one = 1;

@@ -35,10 +35,15 @@ GUARD = rospy.Duration(120.0)  # hang guard only
 PR2_JOINT = 'l_shoulder_pan_joint'
 
 
+_CLIENT = []
+
+
 def first_client(cloud, frame='base_link', **fields):
     """The 'first client' of issue 12: only cloud and grasp_frame (plus any extra fields)."""
-    client = actionlib.SimpleActionClient('calc_grasps', CalcGraspsAction)
-    client.wait_for_server(rospy.Duration(60.0))
+    if not _CLIENT:  # one client per process (rospy's actionlib warns about several)
+        _CLIENT.append(actionlib.SimpleActionClient('calc_grasps', CalcGraspsAction))
+        _CLIENT[0].wait_for_server(rospy.Duration(60.0))
+    client = _CLIENT[0]
     goal = CalcGraspsGoal(cloud=cloud, grasp_frame=frame, **fields)
     client.send_goal(goal)
     client.wait_for_result(GUARD)
@@ -61,6 +66,7 @@ class Defaults(unittest.TestCase):
         cls.plan = actionlib.SimpleActionClient('plan_grasp', PlanGraspAction)
         assert cls.detect.wait_for_server(rospy.Duration(60.0)), 'no calc_grasps server'
         assert cls.plan.wait_for_server(rospy.Duration(60.0)), 'no plan_grasp server'
+        _CLIENT.append(cls.detect)
         cls.server_cfg = dynamic_reconfigure.client.Client('/grasp_server', timeout=30)
         cls.planner_cfg = dynamic_reconfigure.client.Client('/approach_planner', timeout=30)
 
@@ -125,7 +131,7 @@ class Defaults(unittest.TestCase):
         state, r = first_client(PointCloud2(header=self.scene.header))
         self.assertEqual(GoalStatus.ABORTED, state)
         self.assertEqual(CalcGraspsResult.BAD_INPUT, r.status)
-        self.assertIn('empty', r.message)
+        self.assertEqual('the cloud is empty (no points)', r.message)
         state, r = first_client(self.scene)
         self.assertEqual(GoalStatus.SUCCEEDED, state, r.message)
         self.assertTrue(r.grasps)
@@ -234,8 +240,8 @@ class Defaults(unittest.TestCase):
         self.assertIn('max_time must be >= 0 s', r.message)
         state, r = self.plan_goal(PlanGraspGoal(grasps=grasps, cloud=PointCloud2(header=self.table_scene.header)))
         self.assertEqual(GoalStatus.ABORTED, state)
-        self.assertEqual(PlanGraspResult.EMPTY_CLOUD, r.status)
-        self.assertIn('empty', r.message)
+        self.assertEqual(PlanGraspResult.EMPTY_CLOUD, r.status, r.message)
+        self.assertEqual('the cloud is empty (no points)', r.message)
         state, r = self.plan_goal(PlanGraspGoal(grasps=grasps, cloud=self.table_scene))
         self.assertEqual(GoalStatus.SUCCEEDED, state, r.message)
 

@@ -328,6 +328,12 @@ TEST(GraspServerBadInput, EmptyCloud) {
   expectAbortThenRecover(goalFor(conv::cloudToMessage(empty, h)), CalcGraspsResult::BAD_INPUT, "empty");
 }
 
+TEST(GraspServerBadInput, DefaultConstructedCloud) {
+  sensor_msgs::PointCloud2 none;  // no fields, no points: what a first client sends as "empty"
+  none.header.frame_id = kBaseFrame;
+  expectAbortThenRecover(goalFor(none), CalcGraspsResult::BAD_INPUT, "the cloud is empty (no points)");
+}
+
 TEST(GraspServerBadInput, AllNanCloud) {
   auto cloud = haf_grasp::loadCloud(kScene);
   for (auto& p : cloud.points) p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
