@@ -13,7 +13,8 @@ template <class T>
 void inRange(const std::string& name, T value, T lo, T hi, const std::string& unit = "") {
   if (value >= lo && value <= hi) return;
   std::ostringstream s;
-  s << "parameter " << name << " must be in [" << lo << ", " << hi << "]" << unit << " (got " << value << ")";
+  s << "parameter " << name << " must be in [" << lo << ", " << hi << "]" << unit << " (got "
+    << value << ")";
   throw std::runtime_error(s.str());
 }
 
@@ -39,7 +40,8 @@ void ServerParameters::validate() const {
   inRange("quality_threshold", quality_threshold, lo.quality_threshold, hi.quality_threshold);
   inRange("search_size_x", search_size_x, lo.search_size_x, hi.search_size_x, " m");
   inRange("search_size_y", search_size_y, lo.search_size_y, hi.search_size_y, " m");
-  inRange("max_auto_search_size", max_auto_search_size, lo.max_auto_search_size, hi.max_auto_search_size, " m");
+  inRange("max_auto_search_size", max_auto_search_size, lo.max_auto_search_size,
+          hi.max_auto_search_size, " m");
   inRange("min_center_height", min_center_height, lo.min_center_height, hi.min_center_height, " m");
   inRange("max_opening_width", max_opening_width, lo.max_opening_width, hi.max_opening_width, " m");
   inRange("threads", threads, lo.threads, hi.threads);

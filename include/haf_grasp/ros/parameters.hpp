@@ -4,14 +4,14 @@
 // back to these. The run-time ones are also served by dynamic_reconfigure (cfg/GraspServer.cfg).
 #pragma once
 
-#include "haf_grasp/ros/markers.hpp"
-
 #include <ros/node_handle.h>
 
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "haf_grasp/ros/markers.hpp"
 
 namespace haf_grasp {
 
@@ -58,23 +58,26 @@ class ParamReader {
 };
 
 struct ServerParameters {
-  std::string model_dir;          ///< folder with features.txt, range.txt, model.svm ("" = the package's data/model)
+  std::string model_dir;  ///< folder with features.txt, range.txt, model.svm ("" = the package's
+                          ///< data/model)
   std::string base_frame = "base_link";  ///< default grasp frame (z = table normal, table at z = 0)
-  double tf_timeout = 0.5;        ///< [s] longest wait for the cloud -> grasp frame transform
-  std::string profile = "top";    ///< "top" or "full"
-  int max_grasps = 10;            ///< grasps returned when the goal says 0
-  double max_time = 10.0;         ///< [s] budget of a goal whose max_time is 0, and of topic / PCD requests
-  double quality_threshold = 0.0; ///< stop at this score when the goal says 0, and for topic / PCD requests (<= 0: off)
-  double search_size_x = 0.0;     ///< [m] default search area; 0 = automatic
-  double search_size_y = 0.0;     ///< [m]
+  double tf_timeout = 0.5;      ///< [s] longest wait for the cloud -> grasp frame transform
+  std::string profile = "top";  ///< "top" or "full"
+  int max_grasps = 10;          ///< grasps returned when the goal says 0
+  double max_time =
+      10.0;  ///< [s] budget of a goal whose max_time is 0, and of topic / PCD requests
+  double quality_threshold =
+      0.0;  ///< stop at this score when the goal says 0, and for topic / PCD requests (<= 0: off)
+  double search_size_x = 0.0;          ///< [m] default search area; 0 = automatic
+  double search_size_y = 0.0;          ///< [m]
   double max_auto_search_size = 0.60;  ///< [m] cap of each side of the automatic area
   double min_center_height = 0.02;     ///< [m] lower window centres are not classified
   double max_opening_width = 0.10;     ///< [m] fully open gripper (the model's)
-  int threads = 0;                ///< detector threads; 0 = all cores
-  bool use_prefilter = true;      ///< classify through the model's prefilter.svm first (if it has one)
-  std::string cloud_topic;        ///< "" = off; else clouds on it are processed (best grasp published)
-  bool cloud_fit_table = false;   ///< topic / PCD input: estimate the table instead of using tf
-  std::string pcd_frame;          ///< frame of clouds read from ~pcd_path ("" = base_frame)
+  int threads = 0;                     ///< detector threads; 0 = all cores
+  bool use_prefilter = true;  ///< classify through the model's prefilter.svm first (if it has one)
+  std::string cloud_topic;    ///< "" = off; else clouds on it are processed (best grasp published)
+  bool cloud_fit_table = false;  ///< topic / PCD input: estimate the table instead of using tf
+  std::string pcd_frame;         ///< frame of clouds read from ~pcd_path ("" = base_frame)
   bool publish_markers = true;
   ros_markers::MarkerParameters markers;
 
