@@ -1,15 +1,6 @@
-# Simulation: objects, Bullet scenes, virtual depth sensor, grasp judge, benchmark (ROS-free).
-find_package(Bullet REQUIRED)
-# Double-precision Bullet (Debian's libbullet-dev ships it as *-float64): single-precision GJK
-# tolerances lose centimetre-sized objects' contacts by several millimetres.
-set(HAF_BULLET_F64_LIBRARIES "")
-foreach(lib BulletDynamics BulletCollision LinearMath)
-  find_library(HAF_${lib}_F64 ${lib}-float64)
-  if(NOT HAF_${lib}_F64)
-    message(FATAL_ERROR "lib${lib}-float64 not found (Debian package libbullet-dev)")
-  endif()
-  list(APPEND HAF_BULLET_F64_LIBRARIES ${HAF_${lib}_F64})
-endforeach()
+# Simulation: objects, MuJoCo scenes, virtual depth sensor, grasp judge, benchmark (ROS-free).
+# MuJoCo 2.2.2 (Debian libmujoco-dev): CMake config, target mujoco::mujoco.
+find_package(mujoco REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
 haf_add_ros_free_library(haf_grasp_sim
@@ -17,6 +8,7 @@ haf_add_ros_free_library(haf_grasp_sim
   src/sim/mesh.cpp
   src/sim/object.cpp
   src/sim/procedural.cpp
+  src/sim/mujoco_model.cpp
   src/sim/physics.cpp
   src/sim/scene.cpp
   src/sim/depth_sensor.cpp
@@ -25,10 +17,9 @@ haf_add_ros_free_library(haf_grasp_sim
   src/sim/baselines.cpp
   src/sim/benchmark.cpp
 )
-target_include_directories(haf_grasp_sim SYSTEM PUBLIC ${BULLET_INCLUDE_DIRS} ${YAML_CPP_INCLUDE_DIR})
-target_compile_definitions(haf_grasp_sim PUBLIC BT_USE_DOUBLE_PRECISION)
+target_include_directories(haf_grasp_sim SYSTEM PUBLIC ${YAML_CPP_INCLUDE_DIR})
 target_link_libraries(haf_grasp_sim PUBLIC haf_grasp_core Eigen3::Eigen nlohmann_json::nlohmann_json
-  ${HAF_BULLET_F64_LIBRARIES} ${YAML_CPP_LIBRARIES} PNG::PNG Threads::Threads)
+  mujoco::mujoco ${YAML_CPP_LIBRARIES} PNG::PNG Threads::Threads)
 
 # Judge-labelled training pipeline (needs the simulator) and its CLI.
 haf_add_ros_free_library(haf_grasp_training_sim

@@ -115,29 +115,22 @@ RoundRecord runRound(const ObjectSet& objects, const GraspMethod& method, const 
     a.grasps_proposed = static_cast<int>(proposal.grasps.size());
     a.grasp = proposal.grasps.front();
     t = std::chrono::steady_clock::now();
+    Scene after;  // pushed stays pushed: the next attempt sees the scene as physics left it
     try {
-      a.judged = judge.judge(scene, a.grasp);
+      a.judged = judge.judge(scene, a.grasp, &after);
     } catch (const SimError& e) {
-      rec.stop_reason = "detector_error";
-      rec.error = std::string("invalid grasp: ") + e.what();
+      const bool resettle = e.code() == SimErrorCode::kUnsettleable;
+      rec.stop_reason = resettle ? "resettle_error" : "detector_error";
+      rec.error = resettle ? std::string(e.what()) : std::string("invalid grasp: ") + e.what();
       break;
     }
     a.judge_ms = msSince(t);
     const bool success = a.judged.outcome == GraspOutcome::kSuccess;
     rec.attempts.push_back(a);
+    scene = std::move(after);  // held objects removed, the others settled where they were pushed
     if (success) {
       rec.objects_removed += static_cast<int>(a.judged.held_ids.size());
-      scene.removeObjects(a.judged.held_ids);
       consecutive = 0;
-      if (!scene.objects.empty()) {
-        try {
-          settleScene(scene, params.scene);
-        } catch (const SimError& e) {
-          rec.stop_reason = "resettle_error";
-          rec.error = e.what();
-          break;
-        }
-      }
     } else if (++consecutive >= params.max_consecutive_failures) {
       rec.stop_reason = "consecutive_failures";
       break;

@@ -3,7 +3,6 @@
 #include "haf_grasp/sim/error.hpp"
 
 #include <Eigen/Geometry>
-#include <LinearMath/btConvexHullComputer.h>
 
 #include <algorithm>
 #include <cctype>
@@ -12,6 +11,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <set>
 #include <numeric>
 #include <sstream>
 #include <tuple>
@@ -217,29 +217,130 @@ std::vector<std::vector<Eigen::Vector3d>> connectedComponents(const TriangleMesh
   return parts;
 }
 
-TriangleMesh convexHull(const std::vector<Eigen::Vector3d>& points) {
-  TriangleMesh hull;
-  if (points.size() < 4) return hull;
-  std::vector<double> coords;
-  coords.reserve(points.size() * 3);
-  for (const auto& p : points) coords.insert(coords.end(), {p.x(), p.y(), p.z()});
-  btConvexHullComputer computer;
-  computer.compute(coords.data(), 3 * sizeof(double), static_cast<int>(points.size()), 0.0, 0.0);
-  if (computer.vertices.size() < 4 || computer.faces.size() < 4) return hull;
-  for (int i = 0; i < computer.vertices.size(); ++i) {
-    const btVector3& v = computer.vertices[i];
-    hull.vertices.emplace_back(v.x(), v.y(), v.z());
+namespace {
+
+/// Incremental convex hull (beneath-beyond): a face list grown point by point; a point more
+/// than eps outside some faces replaces them by a fan from it to their horizon.
+class HullBuilder {
+ public:
+  HullBuilder(const std::vector<Eigen::Vector3d>& points, double eps) : p_(points), eps_(eps) {}
+
+  bool start() {
+    int a = 0;
+    for (int i = 1; i < n(); ++i)
+      if (p_[i].x() < p_[a].x()) a = i;
+    const int b = farthest([&](int i) { return (p_[i] - p_[a]).norm(); });
+    const Eigen::Vector3d ab = (p_[b] - p_[a]).normalized();
+    const int c = farthest([&](int i) { return (p_[i] - p_[a]).cross(ab).norm(); });
+    const Eigen::Vector3d normal = ab.cross(p_[c] - p_[a]).normalized();
+    if (!normal.allFinite() || (p_[c] - p_[a]).cross(ab).norm() < eps_) return false;
+    const int d = farthest([&](int i) { return std::abs((p_[i] - p_[a]).dot(normal)); });
+    if (std::abs((p_[d] - p_[a]).dot(normal)) < eps_) return false;
+    inside_ = (p_[a] + p_[b] + p_[c] + p_[d]) / 4.0;
+    addOriented(a, b, c);
+    addOriented(a, b, d);
+    addOriented(a, c, d);
+    addOriented(b, c, d);
+    return true;
   }
-  for (int f = 0; f < computer.faces.size(); ++f) {
-    const btConvexHullComputer::Edge* first = &computer.edges[computer.faces[f]];
-    const int a = first->getSourceVertex();
-    const btConvexHullComputer::Edge* e = first->getNextEdgeOfFace();
-    while (e->getTargetVertex() != a) {
-      hull.triangles.push_back({a, e->getSourceVertex(), e->getTargetVertex()});
-      e = e->getNextEdgeOfFace();
+
+  void addPoint(int i) {
+    std::vector<std::size_t> visible;
+    for (std::size_t f = 0; f < faces_.size(); ++f)
+      if (faces_[f].alive && faces_[f].normal.dot(p_[i]) - faces_[f].offset > eps_) visible.push_back(f);
+    if (visible.empty()) return;
+    std::set<std::pair<int, int>> edges;
+    for (std::size_t f : visible) {
+      const auto& v = faces_[f].v;
+      for (int k = 0; k < 3; ++k) edges.emplace(v[k], v[(k + 1) % 3]);
+      faces_[f].alive = false;
     }
+    for (const auto& e : edges)
+      if (!edges.count({e.second, e.first})) add(e.first, e.second, i);
+    if (faces_.size() > 4 * alive() + 64) compact();
   }
-  if (convexVolume(hull) < 1e-12) return TriangleMesh{};
+
+  TriangleMesh mesh() const {
+    TriangleMesh hull;
+    std::map<int, int> index;
+    for (const auto& f : faces_) {
+      if (!f.alive) continue;
+      std::array<int, 3> t{};
+      for (int k = 0; k < 3; ++k) {
+        auto it = index.find(f.v[k]);
+        if (it == index.end()) {
+          it = index.emplace(f.v[k], static_cast<int>(hull.vertices.size())).first;
+          hull.vertices.push_back(p_[f.v[k]]);
+        }
+        t[k] = it->second;
+      }
+      hull.triangles.push_back(t);
+    }
+    return hull;
+  }
+
+ private:
+  struct Face {
+    std::array<int, 3> v;
+    Eigen::Vector3d normal;
+    double offset;
+    bool alive;
+  };
+  int n() const { return static_cast<int>(p_.size()); }
+  template <class F>
+  int farthest(F distance) const {
+    int best = 0;
+    for (int i = 1; i < n(); ++i)
+      if (distance(i) > distance(best)) best = i;
+    return best;
+  }
+  void add(int a, int b, int c) {
+    Eigen::Vector3d normal = (p_[b] - p_[a]).cross(p_[c] - p_[a]);
+    const double len = normal.norm();
+    normal = len > 0.0 ? Eigen::Vector3d(normal / len) : Eigen::Vector3d::Zero();
+    faces_.push_back({{a, b, c}, normal, normal.dot(p_[a]), true});
+  }
+  void addOriented(int a, int b, int c) {
+    const Eigen::Vector3d normal = (p_[b] - p_[a]).cross(p_[c] - p_[a]);
+    if (normal.dot(inside_ - p_[a]) > 0.0) std::swap(b, c);
+    add(a, b, c);
+  }
+  std::size_t alive() const {
+    return static_cast<std::size_t>(std::count_if(faces_.begin(), faces_.end(), [](const Face& f) { return f.alive; }));
+  }
+  void compact() {
+    faces_.erase(std::remove_if(faces_.begin(), faces_.end(), [](const Face& f) { return !f.alive; }), faces_.end());
+  }
+
+  const std::vector<Eigen::Vector3d>& p_;
+  double eps_;
+  Eigen::Vector3d inside_ = Eigen::Vector3d::Zero();
+  std::vector<Face> faces_;
+};
+
+}  // namespace
+
+TriangleMesh convexHull(const std::vector<Eigen::Vector3d>& points) {
+  if (points.size() < 4) return TriangleMesh{};
+  Eigen::Vector3d lo = points.front(), hi = points.front();
+  for (const auto& p : points) {
+    if (!p.allFinite()) return TriangleMesh{};
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double scale = (hi - lo).norm();
+  if (!(scale > 0.0)) return TriangleMesh{};
+  HullBuilder builder(points, 1e-9 * scale);
+  if (!builder.start()) return TriangleMesh{};
+  // Farthest points first: the hull grows fast and most points are then inside.
+  const Eigen::Vector3d centre = 0.5 * (lo + hi);
+  std::vector<int> order(points.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return (points[a] - centre).squaredNorm() > (points[b] - centre).squaredNorm(); });
+  for (int i : order) builder.addPoint(i);
+  TriangleMesh hull = builder.mesh();
+  if (hull.triangles.size() < 4 || convexVolume(hull) < 1e-12) return TriangleMesh{};
   return hull;
 }
 

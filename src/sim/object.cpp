@@ -27,13 +27,16 @@ ObjectModel makeMeshModel(const std::string& name, const std::string& source, Tr
   const Eigen::Vector3d centre = 0.5 * (mesh.minCorner() + mesh.maxCorner());
   for (auto& v : mesh.vertices) v -= centre;
   model.mesh_offset = -centre;
-  for (auto& part : connectedComponents(mesh)) {
-    TriangleMesh hull = convexHull(part);
-    if (hull.vertices.empty()) continue;  // a flat sheet or a stray edge adds no volume
+  // Each vertex-connected component is one convex collision part (one MuJoCo mesh geom); a
+  // flat sheet or a stray edge has no volume, so the physics could not give it mass or contacts.
+  const auto components = connectedComponents(mesh);
+  for (std::size_t k = 0; k < components.size(); ++k) {
+    TriangleMesh hull = convexHull(components[k]);
+    if (hull.vertices.empty())
+      throw SimError(SimErrorCode::kBadMesh, "mesh '" + source + "' is degenerate: part " + std::to_string(k + 1) + " of " +
+                                                 std::to_string(components.size()) + " spans no volume (flat or a stray edge)");
     model.convex_parts.push_back(hull.vertices);
   }
-  if (model.convex_parts.empty())
-    throw SimError(SimErrorCode::kBadMesh, "mesh '" + source + "' is degenerate (no part spans a volume)");
   model.render_mesh = std::move(mesh);
   return model;
 }

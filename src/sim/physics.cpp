@@ -1,171 +1,168 @@
 #include "haf_grasp/sim/physics.hpp"
 
-#include <algorithm>
+#include "haf_grasp/sim/error.hpp"
+#include "haf_grasp/sim/mujoco_model.hpp"
 
-#include <LinearMath/btConvexHullComputer.h>
-#include <btBulletDynamicsCommon.h>
+#include <mujoco/mujoco.h>
+
+#include <cstring>
+#include <memory>
+#include <mutex>
 
 namespace haf_grasp {
 namespace sim {
 
 namespace {
-constexpr int kMaxHullVertices = 48;
-constexpr double kDetailedMargin = 0.003;  // [m]
+
+/// MuJoCo's default error handler exits the process; ours throws (one line, named cause).
+void throwingError(const char* message) {
+  throw SimError(SimErrorCode::kBadInput, std::string("MuJoCo: ") + message);
+}
+void quietWarning(const char*) {}
+
+void installHandlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mju_user_error = throwingError;
+    mju_user_warning = quietWarning;
+  });
+}
+
+/// "mesh 'm3_1'" in a compiler message -> the object's source, so the error names the file.
+std::string explainLoadError(const std::string& error, const Scene& scene) {
+  const auto at = error.find("'m");
+  if (at != std::string::npos) {
+    unsigned object = 0, part = 0;
+    if (std::sscanf(error.c_str() + at + 2, "%u_%u", &object, &part) == 2 && object < scene.objects.size())
+      return "mesh '" + scene.objects[object].model->source + "': collision part " + std::to_string(part + 1) +
+             " refused by MuJoCo: " + error.substr(0, error.find('\n'));
+  }
+  return "MuJoCo refused the scene model: " + error.substr(0, error.find('\n'));
+}
+
+mjModel* compile(const std::string& xml, const Scene& scene) {
+  // The 2.2.2 XML parser and compiler share static state: one model at a time.
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const char* name = "haf_scene.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0)
+    throw SimError(SimErrorCode::kBadInput, "MuJoCo: cannot create the in-memory model file");
+  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), name)], xml.data(), xml.size());
+  char error[1000] = "";
+  mjModel* model = mj_loadXML(name, vfs.get(), error, sizeof error);
+  mj_deleteVFS(vfs.get());
+  if (!model) throw SimError(SimErrorCode::kBadMesh, explainLoadError(error, scene));
+  return model;
+}
+
+int id(const mjModel* m, mjtObj type, const std::string& name) { return mj_name2id(m, type, name.c_str()); }
+
 }  // namespace
 
-btTransform toBullet(const Eigen::Isometry3d& pose) {
-  const Eigen::Matrix3d r = pose.rotation();
-  const Eigen::Vector3d t = pose.translation();
-  btMatrix3x3 basis(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2));
-  return btTransform(basis, btVector3(t.x(), t.y(), t.z()));
-}
-
-Eigen::Isometry3d fromBullet(const btTransform& t) {
-  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  const btMatrix3x3& b = t.getBasis();
-  Eigen::Matrix3d r;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) r(i, j) = b[i][j];
-  // Re-orthonormalise: single-precision Bullet drifts slightly from a rotation.
-  pose.linear() = Eigen::Quaterniond(r).normalized().toRotationMatrix();
-  pose.translation() = Eigen::Vector3d(t.getOrigin().x(), t.getOrigin().y(), t.getOrigin().z());
-  return pose;
-}
-
-std::unique_ptr<btCollisionShape> makeObjectShape(const ObjectModel& model, double margin, bool polyhedral,
-                                                  std::vector<std::unique_ptr<btCollisionShape>>& children) {
-  // Two contact paths, chosen per hull (both measured on squeezed objects, see doc/simulation.md):
-  //  - simple hulls (<= kMaxHullVertices: boxes, cylinders, segments) get polyhedral features,
-  //    so pairs of them meet by separating axes and face clipping: whole contact patches;
-  //    with GJK's one point per step, squeezed cylinders squirt out sideways.
-  //  - detailed hulls (spheres, scanned meshes) keep GJK: clipping their many near-coplanar
-  //    faces let fingers sink through them. GJK is reliable only while the overlap stays
-  //    within the margins, so the hull is shrunk by up to kDetailedMargin (clamped for thin
-  //    parts) and inflated back by the same margin: same surface, slightly rounded edges.
-  auto compound = std::make_unique<btCompoundShape>(true, static_cast<int>(model.convex_parts.size()));
-  for (const auto& part : model.convex_parts) {
-    auto hull = std::make_unique<btConvexHullShape>();
-    if (static_cast<int>(part.size()) <= kMaxHullVertices) {
-      for (const auto& v : part) hull->addPoint(btVector3(v.x(), v.y(), v.z()), false);
-      hull->setMargin(margin);
-      hull->recalcLocalAabb();
-      if (polyhedral) hull->initializePolyhedralFeatures();
+PhysicsWorld::PhysicsWorld(const Scene& scene, const PhysicsParameters& params, const HandSpec* hand) : params_(params) {
+  installHandlers();
+  model_ = compile(sceneMjcf(scene, params, hand), scene);
+  data_ = mj_makeData(model_);
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const int body = id(model_, mjOBJ_BODY, "object" + std::to_string(i));
+    // Uniform density over the parts, scaled to the object's mass.
+    const double scale = scene.objects[i].model->mass / model_->body_mass[body];
+    model_->body_mass[body] *= scale;
+    for (int k = 0; k < 3; ++k) model_->body_inertia[3 * body + k] *= scale;
+    const int joint = model_->body_jntadr[body];
+    object_qpos_.push_back(model_->jnt_qposadr[joint]);
+    object_dof_.push_back(model_->jnt_dofadr[joint]);
+  }
+  mj_setConst(model_, data_);
+  owner_.assign(model_->ngeom, GeomOwner::kTable);
+  owner_index_.assign(model_->ngeom, -1);
+  for (int g = 0; g < model_->ngeom; ++g) {
+    const int body = model_->geom_bodyid[g];
+    const char* body_name = mj_id2name(model_, mjOBJ_BODY, body);
+    const std::string bn = body_name ? body_name : "";
+    if (bn.rfind("object", 0) == 0) {
+      owner_[g] = GeomOwner::kObject;
+      owner_index_[g] = std::stoi(bn.substr(6));
+    } else if (bn == "hand") {
+      owner_[g] = GeomOwner::kPalm;
+    } else if (bn.rfind("finger", 0) == 0) {
+      owner_[g] = GeomOwner::kFinger;
+      owner_index_[g] = bn == "finger0" ? 0 : 1;
     } else {
-      std::vector<double> coords;
-      for (const auto& v : part) coords.insert(coords.end(), {v.x(), v.y(), v.z()});
-      btConvexHullComputer computer;
-      const double shrink =
-          computer.compute(coords.data(), 3 * sizeof(double), static_cast<int>(part.size()), kDetailedMargin, 0.3);
-      if (shrink > 1e-5 && computer.vertices.size() >= 4) {
-        for (int i = 0; i < computer.vertices.size(); ++i) hull->addPoint(computer.vertices[i], false);
-        hull->setMargin(shrink);
-      } else {
-        for (const auto& v : part) hull->addPoint(btVector3(v.x(), v.y(), v.z()), false);
-        hull->setMargin(margin);
-      }
-      hull->recalcLocalAabb();
+      const char* geom_name = mj_id2name(model_, mjOBJ_GEOM, g);
+      owner_[g] = geom_name && std::string(geom_name) == "table" ? GeomOwner::kTable : GeomOwner::kObstacle;
     }
-    btTransform identity;
-    identity.setIdentity();
-    compound->addChildShape(identity, hull.get());
-    children.push_back(std::move(hull));
   }
-  return compound;
-}
-
-PhysicsWorld::PhysicsWorld(const Scene& scene, const PhysicsParameters& params, bool dynamic_objects)
-    : params_(params) {
-  config_ = std::make_unique<btDefaultCollisionConfiguration>();
-  dispatcher_ = std::make_unique<btCollisionDispatcher>(config_.get());
-  broadphase_ = std::make_unique<btDbvtBroadphase>();
-  solver_ = std::make_unique<btSequentialImpulseConstraintSolver>();
-  world_ = std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(), config_.get());
-  world_->setGravity(btVector3(0, 0, -params.gravity));
-  world_->getSolverInfo().m_numIterations = params.solver_iterations;
-  // Deterministic solver order (no random shuffling of constraints).
-  world_->getSolverInfo().m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
-  // Separating-axis test + polygon clipping for polyhedra: whole contact patches instead of
-  // GJK's one point per step, which lets squeezed boxes rock and slip.
-  world_->getDispatchInfo().m_enableSatConvex = params.polyhedral_contacts;
-
-  const double table_thickness = 0.05;
-  Eigen::Isometry3d table_pose = Eigen::Isometry3d::Identity();
-  table_pose.translation() = Eigen::Vector3d(0, 0, -table_thickness / 2);
-  auto table_shape = std::make_unique<btBoxShape>(btVector3(scene.table_half_size, scene.table_half_size, table_thickness / 2));
-  table_shape->setMargin(0.004);  // Bullet's default 4 cm would exceed the half thickness
-  if (params.polyhedral_contacts) table_shape->initializePolyhedralFeatures();
-  btRigidBody* table = addBody(std::move(table_shape), 0.0, table_pose);
-  table->setFriction(params.table_friction);
-  table->setUserIndex(kBodyTable);
-  for (const auto& obstacle : scene.obstacles) {
-    const auto& h = obstacle.half_extents;
-    auto shape = std::make_unique<btBoxShape>(btVector3(h.x(), h.y(), h.z()));
-    shape->setMargin(std::min(0.004, 0.5 * h.minCoeff()));
-    if (params.polyhedral_contacts) shape->initializePolyhedralFeatures();
-    btRigidBody* body = addBody(std::move(shape), 0.0, obstacle.pose);
-    body->setFriction(params.table_friction);
-    body->setUserIndex(kBodyObstacle);
+  if (hand) {
+    approach_qpos_ = model_->jnt_qposadr[id(model_, mjOBJ_JOINT, "approach")];
+    lift_actuator_ = id(model_, mjOBJ_ACTUATOR, "lift");
+    approach_actuator_ = id(model_, mjOBJ_ACTUATOR, "approach");
+    for (int f = 0; f < 2; ++f) {
+      finger_qpos_[f] = model_->jnt_qposadr[id(model_, mjOBJ_JOINT, "finger" + std::to_string(f))];
+      finger_actuator_[f] = id(model_, mjOBJ_ACTUATOR, "finger" + std::to_string(f));
+    }
   }
-  for (const auto& object : scene.objects) {
-    btRigidBody* body = addBody(makeObjectShape(*object.model, params.collision_margin, params.polyhedral_contacts, shapes_),
-                                dynamic_objects ? object.model->mass : 0.0, object.pose);
-    body->setFriction(params.object_friction);
-    body->setUserIndex(object.id);
-    // Rolling friction is a length (torque = coefficient x normal force): large values hold
-    // boxes balanced on an edge; this one only stops spheres and cylinders from rolling away.
-    body->setRollingFriction(0.002);
-    body->setSpinningFriction(0.002);
-    body->setDamping(0.05, 0.2);
-    // Bullet's default sleeping thresholds (0.8 m/s, 1 rad/s) freeze slowly toppling objects.
-    body->setSleepingThresholds(0.005, 0.02);
-    objects_.push_back(body);
-  }
+  mj_forward(model_, data_);
 }
 
 PhysicsWorld::~PhysicsWorld() {
-  for (int i = world_->getNumConstraints() - 1; i >= 0; --i) world_->removeConstraint(world_->getConstraint(i));
-  for (auto& body : bodies_) world_->removeRigidBody(body.get());
-}
-
-btRigidBody* PhysicsWorld::addBody(std::unique_ptr<btCollisionShape> shape, double mass, const Eigen::Isometry3d& pose) {
-  btVector3 inertia(0, 0, 0);
-  if (mass > 0.0) shape->calculateLocalInertia(mass, inertia);
-  btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, shape.get(), inertia);
-  info.m_startWorldTransform = toBullet(pose);
-  auto body = std::make_unique<btRigidBody>(info);
-  world_->addRigidBody(body.get());
-  btRigidBody* raw = body.get();
-  shapes_.push_back(std::move(shape));
-  bodies_.push_back(std::move(body));
-  return raw;
-}
-
-btTypedConstraint* PhysicsWorld::addConstraint(std::unique_ptr<btTypedConstraint> constraint, bool disable_linked_collisions) {
-  world_->addConstraint(constraint.get(), disable_linked_collisions);
-  constraints_.push_back(std::move(constraint));
-  return constraints_.back().get();
+  mj_deleteData(data_);
+  mj_deleteModel(model_);
 }
 
 void PhysicsWorld::step(int steps) {
-  for (int i = 0; i < steps; ++i) world_->stepSimulation(params_.time_step, 0, params_.time_step);
+  for (int i = 0; i < steps; ++i) mj_step(model_, data_);
 }
 
+void PhysicsWorld::forwardKinematics() { mj_fwdPosition(model_, data_); }
+
 bool PhysicsWorld::atRest(double linear_speed, double angular_speed) const {
-  for (const btRigidBody* body : objects_) {
-    if (!body->isActive()) continue;
-    if (body->getLinearVelocity().length() > linear_speed || body->getAngularVelocity().length() > angular_speed)
-      return false;
+  for (int dof : object_dof_) {
+    const Eigen::Map<const Eigen::Vector3d> v(data_->qvel + dof), w(data_->qvel + dof + 3);
+    if (v.norm() > linear_speed || w.norm() > angular_speed) return false;
   }
   return true;
 }
 
 Eigen::Isometry3d PhysicsWorld::objectPose(std::size_t index) const {
-  return fromBullet(objects_[index]->getWorldTransform());
+  const double* q = data_->qpos + object_qpos_[index];
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(q[0], q[1], q[2]);
+  pose.linear() = Eigen::Quaterniond(q[3], q[4], q[5], q[6]).normalized().toRotationMatrix();
+  return pose;
 }
 
 void PhysicsWorld::writePoses(Scene& scene) const {
-  for (std::size_t i = 0; i < objects_.size() && i < scene.objects.size(); ++i) scene.objects[i].pose = objectPose(i);
+  for (std::size_t i = 0; i < object_qpos_.size() && i < scene.objects.size(); ++i) scene.objects[i].pose = objectPose(i);
 }
+
+GeomOwner PhysicsWorld::owner(int g, int* index) const {
+  if (index) *index = owner_index_[g];
+  return owner_[g];
+}
+
+std::vector<PhysicsWorld::Contact> PhysicsWorld::contacts() const {
+  std::vector<Contact> out;
+  for (int c = 0; c < data_->ncon; ++c) out.push_back({data_->contact[c].geom1, data_->contact[c].geom2, data_->contact[c].dist});
+  return out;
+}
+
+void PhysicsWorld::setApproach(double d) {
+  data_->qpos[approach_qpos_] = d;
+  data_->ctrl[approach_actuator_] = d;
+}
+
+void PhysicsWorld::setLiftTarget(double z) { data_->ctrl[lift_actuator_] = z; }
+
+void PhysicsWorld::setFingerForce(double force) {
+  for (int f = 0; f < 2; ++f) data_->ctrl[finger_actuator_[f]] = force;
+}
+
+double PhysicsWorld::fingerTravel(int finger) const { return data_->qpos[finger_qpos_[finger]]; }
+
+double PhysicsWorld::time() const { return data_->time; }
 
 }  // namespace sim
 }  // namespace haf_grasp

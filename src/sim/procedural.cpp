@@ -1,6 +1,6 @@
-// Procedural objects: every object is a union of convex parts, so that concave shapes (bowls,
-// mugs, toruses) keep their concavity in Bullet. Sizes are drawn from ranges of household
-// objects that a parallel-jaw gripper might meet; some exceed an 8 cm opening on purpose.
+// Procedural objects: every object is a union of convex parts (one MuJoCo mesh geom each), so
+// that concave shapes (bowls, mugs, toruses) keep their concavity. Sizes are drawn from ranges
+// of household objects that a parallel-jaw gripper might meet; some exceed an 8 cm opening on purpose.
 #include "haf_grasp/sim/error.hpp"
 #include "haf_grasp/sim/object.hpp"
 

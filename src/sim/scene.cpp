@@ -167,18 +167,38 @@ ObjectModel makeBoxModel(const std::string& name, const Eigen::Vector3d& half, d
   return makeMeshModel(name, source, hull, mass);
 }
 
+namespace {
+
+/// True if no object moved faster than the rest speeds on average since @p before (contact
+/// jitter makes instantaneous velocities a poor test; displacements over 0.1 s are not).
+bool restedSince(const PhysicsWorld& world, std::vector<Eigen::Isometry3d>& before, double dt, const SceneParameters& p) {
+  bool rested = true;
+  for (std::size_t i = 0; i < world.objectCount(); ++i) {
+    const Eigen::Isometry3d now = world.objectPose(i);
+    const double moved = (now.translation() - before[i].translation()).norm();
+    const double turned = Eigen::AngleAxisd(before[i].rotation().transpose() * now.rotation()).angle();
+    rested = rested && moved <= p.rest_linear_speed * dt && turned <= p.rest_angular_speed * dt;
+    before[i] = now;
+  }
+  return rested;
+}
+
+}  // namespace
+
 int settleScene(Scene& scene, const SceneParameters& params) {
   PhysicsParameters pp;
   pp.time_step = params.time_step;
   PhysicsWorld world(scene, pp);
   const int chunk = std::max(1, static_cast<int>(std::lround(0.1 / params.time_step)));
   const int max_steps = static_cast<int>(std::lround(params.max_settle_time / params.time_step));
+  std::vector<Eigen::Isometry3d> before;
+  for (std::size_t i = 0; i < world.objectCount(); ++i) before.push_back(world.objectPose(i));
   int steps = 0, quiet = 0;
   while (true) {
     world.step(chunk);
     steps += chunk;
-    // At rest for three checks in a row: a single slow sample can be the top of a bounce.
-    quiet = world.atRest(params.rest_linear_speed, params.rest_angular_speed) ? quiet + 1 : 0;
+    // At rest for three checks in a row: a single slow interval can be the top of a bounce.
+    quiet = restedSince(world, before, chunk * params.time_step, params) ? quiet + 1 : 0;
     if (quiet >= 3) break;
     if (steps >= max_steps)
       throw SimError(SimErrorCode::kUnsettleable, "scene (seed " + std::to_string(scene.seed) + ") did not come to rest within " +

@@ -171,7 +171,7 @@ std::string featureText(const Feature& f) {
 // parameter, seed or object folder gives a different file name.
 std::string fingerprint(const JudgedDatasetParameters& d, std::uint64_t seed, const std::string& meshes) {
   std::ostringstream s;
-  s << std::setprecision(17) << "v1|" << seed << "|" << meshes << "|" << d.scenes << "|" << d.mix.single << ","
+  s << std::setprecision(17) << "v2-mujoco|" << seed << "|" << meshes << "|" << d.scenes << "|" << d.mix.single << ","
     << d.mix.pile << "," << d.mix.packed << "," << d.mix.basket << "," << d.mix.stacked << "|" << d.min_objects << ","
     << d.max_objects << "|" << d.mesh_fraction << "|" << d.rolls_per_scene << "," << d.judged_per_roll << "|"
     << d.focused_fraction << "," << d.protrusion << "|" << d.views << "," << d.consistency_checks << ","
@@ -739,7 +739,7 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
       << pct(rep.model.test.precision()) << " / " << pct(rep.model.test.recall()) << " / " << pct(rep.model.test.f1()) << " |\n"
       << "| raw-heights SVM test accuracy | " << pct(rep.raw_heights.test.accuracy()) << " |\n"
       << "| wall time | " << fixed(rep.minutes, 1) << " min |\n\n"
-      << "Labels: the physics grasp judge (Bullet, src/sim/grasp_judge.cpp) executes the grasp the detector would "
+      << "Labels: the physics grasp judge (MuJoCo, src/sim/grasp_judge.cpp) executes the grasp the detector would "
          "output for each window; success => +1. The full evaluation is in report.md.\n";
   if (!man) throw std::runtime_error(out_dir + "/MANIFEST.md: cannot write");
   return rep;

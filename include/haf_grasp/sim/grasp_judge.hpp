@@ -1,10 +1,11 @@
-// Physics grasp judge: executes a parallel-jaw grasp in Bullet and reports what happened.
+// Physics grasp judge: executes a parallel-jaw grasp in MuJoCo and reports what happened.
 //
-// Protocol (IJRR 2015 sections 8.2/8.3): the open gripper starts pregrasp_distance back along
-// the approach vector and moves in. Any contact of the open gripper before its fingertips
-// reach the grasp centre => kApproachCollision. Otherwise it keeps moving until first
-// contact (or the full finger depth), backs off by the standoff, closes with the gripper's
-// force, lifts, holds, and checks which objects came up with it.
+// Protocol (IJRR 2015 sections 4.4, 8.2/8.3): the open gripper starts pregrasp_distance back
+// along the approach vector and moves in (kinematically, collision queries only). Any contact
+// of the open gripper before its fingertips reach the grasp centre => kApproachCollision.
+// Otherwise it keeps moving until first contact (or the full finger depth), backs off by the
+// standoff, then - simulated - closes with the gripper's force, lifts, holds, and checks which
+// objects came up with it.
 #pragma once
 
 #include "haf_grasp/core/types.hpp"
@@ -35,8 +36,11 @@ struct JudgeParameters {
   double lift_speed = 0.15;          ///< [m/s]
   double hold_time = 1.0;            ///< [s]
   double held_height = 0.10;         ///< [m] an object this much higher than before is held
-  double time_step = 1.0 / 240.0;    ///< [s]
-  int solver_iterations = 100;       ///< a squeezed object is a stiff chain (palm-finger-object-finger-palm)
+  /// [s] 0.5 ms: at 1 ms a 140 N squeeze ejects 1-5 g objects (feasibility run, MuJoCo 2.2.2).
+  double time_step = 0.0005;
+  int solver_iterations = 30;
+  int noslip_iterations = 10;        ///< removes creep of the held object between the pads
+  double impratio = 10.0;            ///< stiff friction cones: held objects do not slide
 };
 
 struct JudgeResult {
@@ -46,7 +50,7 @@ struct JudgeResult {
   std::string collision_with;        ///< "table", "obstacle" or "object <id>" (approach collision only)
   double insertion = 0.0;            ///< [m] how far past the grasp centre the fingertips went
   double final_opening = 0.0;        ///< [m] pad distance after closing
-  int sim_steps = 0;                 ///< Bullet steps simulated
+  int sim_steps = 0;                 ///< MuJoCo steps simulated
 };
 
 class GraspJudge {
@@ -55,9 +59,13 @@ class GraspJudge {
 
   /// Judges @p grasp (world frame: centre, approach, closing, opening_width; an opening_width
   /// of 0 or above the maximum means fully open) on @p scene. Deterministic; the scene is
-  /// not modified. Thread-safe (each call builds its own Bullet world).
-  /// @throw SimError(kBadInput) if approach or closing is zero or they are parallel.
-  JudgeResult judge(const Scene& scene, const Grasp& grasp) const;
+  /// not modified. Thread-safe (each call builds its own MuJoCo model and data).
+  /// @param after if given, receives the scene as physics left it: held objects removed, the
+  ///        others where the attempt pushed them, settled again (settle: scene parameters'
+  ///        defaults). After an approach collision nothing moved (the sweep is kinematic).
+  /// @throw SimError(kBadInput) if approach or closing is zero or they are parallel;
+  ///        SimError(kUnsettleable) if @p after cannot come to rest.
+  JudgeResult judge(const Scene& scene, const Grasp& grasp, Scene* after = nullptr) const;
 
   const GripperParameters& gripper() const { return gripper_; }
 

@@ -35,7 +35,7 @@ void validateMesh(const TriangleMesh& mesh, const std::string& what);
 /// Splits the mesh into vertex-connected components; returns each component's vertex set.
 std::vector<std::vector<Eigen::Vector3d>> connectedComponents(const TriangleMesh& mesh);
 
-/// Convex hull of @p points as a closed triangle mesh (Bullet's btConvexHullComputer).
+/// Convex hull of @p points as a closed triangle mesh (incremental beneath-beyond algorithm).
 /// Returns an empty mesh if the points span no volume (fewer than 4 non-coplanar points).
 TriangleMesh convexHull(const std::vector<Eigen::Vector3d>& points);
 

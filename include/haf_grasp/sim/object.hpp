@@ -12,7 +12,7 @@ namespace haf_grasp {
 namespace sim {
 
 /// A rigid object. Its frame ("object frame") is the source mesh frame translated so that
-/// the origin is the centre of the mesh bounding box (Bullet rotates bodies about it).
+/// the origin is the centre of the mesh bounding box.
 struct ObjectModel {
   std::string name;      ///< e.g. "003_cracker_box" or "box_17"
   std::string source;    ///< "mesh:<path>" or "procedural:<kind>:<seed>"; reproduces the model
@@ -26,7 +26,8 @@ struct ObjectModel {
 
 /// Builds a model from a mesh: recentres it, makes one convex collision part per
 /// vertex-connected component (a convex-decomposition mesh therefore keeps its concavities).
-/// @throw SimError(kBadMesh) if no component spans a volume, or the mass is not positive.
+/// @throw SimError(kBadMesh) naming @p source if some component spans no volume (flat or a stray
+///        edge), SimError(kMissingMass) if the mass is not positive.
 ObjectModel makeMeshModel(const std::string& name, const std::string& source, TriangleMesh mesh, double mass);
 
 /// Loads a mesh file as a model with the given mass. @throw SimError as loadMesh/makeMeshModel.

@@ -1,88 +1,99 @@
-// A single-threaded Bullet world holding a scene: static table and obstacles, dynamic objects.
-// Determinism: fixed time step, one sub-step, objects inserted in scene order.
+// A MuJoCo (2.2.2 C API) world holding a scene: static table and obstacles, free objects, and
+// optionally a parallel-jaw hand. The model is MJCF generated in memory (mujoco_model.hpp) and
+// loaded from a virtual file system; nothing touches the disk.
+// Determinism: one thread, fixed time step, bodies in scene order => identical trajectories.
 #pragma once
 
+#include "haf_grasp/sim/gripper.hpp"
 #include "haf_grasp/sim/scene.hpp"
 
 #include <memory>
 #include <vector>
 
-class btBroadphaseInterface;
-class btCollisionDispatcher;
-class btCollisionObject;
-class btCollisionShape;
-class btDefaultCollisionConfiguration;
-class btDiscreteDynamicsWorld;
-class btRigidBody;
-class btSequentialImpulseConstraintSolver;
-class btTransform;
-class btTypedConstraint;
+struct mjModel_;
+struct mjData_;
 
 namespace haf_grasp {
 namespace sim {
 
-/// btCollisionObject::getUserIndex() of the bodies: object id (>= 0), or one of these.
-constexpr int kBodyTable = -1;
-constexpr int kBodyObstacle = -2;
-constexpr int kBodyGripper = -10;
+/// What a geom of the world belongs to.
+enum class GeomOwner { kTable, kObstacle, kObject, kPalm, kFinger };
 
 struct PhysicsParameters {
-  double time_step = 1.0 / 240.0;  ///< [s]
-  int solver_iterations = 20;
-  double gravity = 9.81;           ///< [m/s^2]
-  double object_friction = 0.6;    ///< Coulomb coefficient (Bullet multiplies the two bodies')
+  double time_step = 0.002;         ///< [s]
+  /// [s] contact and joint-limit stiffness time constant (MuJoCo solref[0]); 0 = 2 x time_step,
+  /// the stiffest the solver integrates stably (softer contacts let fingers sink in).
+  double contact_time_constant = 0.0;
+  int solver_iterations = 50;
+  int noslip_iterations = 0;         ///< post-solve passes that remove creep of static friction
+  double impratio = 1.0;             ///< friction-to-normal impedance ratio (10 = no slip in grasps)
+  double gravity = 9.81;             ///< [m/s^2]
+  double object_friction = 0.6;      ///< sliding Coulomb coefficient; MuJoCo takes the larger of two geoms'
   double table_friction = 0.6;
-  double collision_margin = 0.0005; ///< [m] hull margin (Bullet's default 4 cm is far too big for household objects)
-  /// Separating-axis contacts with face clipping between hulls: whole contact patches, needed
-  /// when fingers squeeze an object; several times slower, so settling leaves it off (GJK).
-  bool polyhedral_contacts = false;
+  double rolling_friction = 2e-5;    ///< [m] objects' rolling friction (stops spheres creeping)
+};
+
+/// The hand, built into the world when judging (gripper frame: see gripper.hpp).
+/// Joints: "lift" (slide along world z, position-controlled), "approach" (slide along the
+/// gripper z, position-controlled), one slide per finger along the closing axis (motor with the
+/// gripper's closing force, speed limited by joint damping).
+struct HandSpec {
+  GripperParameters gripper;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< world_T_gripper at approach = 0
+  double opening = 0.08;            ///< [m] open pad distance
+  double approach_min = -0.1;       ///< [m] approach joint range
+  double approach_max = 0.1;
+  double palm_mass = 0.73;          ///< [kg] (Franka hand: 0.73 kg)
+  double servo_stiffness = 2e4;     ///< [N/m] lift/approach position servo
 };
 
 class PhysicsWorld {
  public:
-  /// @param dynamic_objects false: objects are static (for collision queries only).
-  PhysicsWorld(const Scene& scene, const PhysicsParameters& params, bool dynamic_objects = true);
+  /// @throw SimError(kBadMesh) if MuJoCo refuses an object's collision parts.
+  PhysicsWorld(const Scene& scene, const PhysicsParameters& params, const HandSpec* hand = nullptr);
   ~PhysicsWorld();
   PhysicsWorld(const PhysicsWorld&) = delete;
   PhysicsWorld& operator=(const PhysicsWorld&) = delete;
 
   void step(int steps = 1);
-  /// True if every object is asleep or slower than the given speeds [m/s], [rad/s].
+  /// Positions and contacts of the current qpos, without dynamics (for collision queries).
+  void forwardKinematics();
+  /// True if every object is slower than the given speeds [m/s], [rad/s].
   bool atRest(double linear_speed, double angular_speed) const;
   Eigen::Isometry3d objectPose(std::size_t index) const;  ///< world_T_object of scene.objects[index]
+  std::size_t objectCount() const { return object_qpos_.size(); }
   /// Copies the object poses back into @p scene (same object order as at construction).
   void writePoses(Scene& scene) const;
 
-  btDiscreteDynamicsWorld& world() { return *world_; }
-  btRigidBody* objectBody(std::size_t index) { return objects_[index]; }
-  std::size_t objectCount() const { return objects_.size(); }
-  /// Adds a body whose shape this world keeps alive. mass 0 = static or kinematic.
-  btRigidBody* addBody(std::unique_ptr<btCollisionShape> shape, double mass, const Eigen::Isometry3d& pose);
-  /// Adds a constraint that this world keeps alive (and removes before its bodies).
-  btTypedConstraint* addConstraint(std::unique_ptr<btTypedConstraint> constraint, bool disable_linked_collisions);
+  /// Owner of geom @p g; @p index receives the object index (kObject) or the finger (0/1).
+  GeomOwner owner(int g, int* index) const;
+  /// Contacts of the last step/forwardKinematics: (geom1, geom2, distance [m], negative = overlap).
+  struct Contact {
+    int geom1, geom2;
+    double distance;
+  };
+  std::vector<Contact> contacts() const;
+
+  // Hand (only with a HandSpec).
+  void setApproach(double d);            ///< kinematic: qpos and servo target of the approach joint [m]
+  void setLiftTarget(double z);          ///< [m] servo target of the lift joint
+  void setFingerForce(double force);     ///< [N] closing force of each finger motor
+  double fingerTravel(int finger) const; ///< [m] how far finger 0/1 has moved in from open
+  double time() const;                   ///< [s] simulated
+
   const PhysicsParameters& parameters() const { return params_; }
 
  private:
   PhysicsParameters params_;
-  std::unique_ptr<btDefaultCollisionConfiguration> config_;
-  std::unique_ptr<btCollisionDispatcher> dispatcher_;
-  std::unique_ptr<btBroadphaseInterface> broadphase_;
-  std::unique_ptr<btSequentialImpulseConstraintSolver> solver_;
-  std::unique_ptr<btDiscreteDynamicsWorld> world_;
-  std::vector<std::unique_ptr<btCollisionShape>> shapes_;
-  std::vector<std::unique_ptr<btRigidBody>> bodies_;
-  std::vector<btRigidBody*> objects_;
-  std::vector<std::unique_ptr<btTypedConstraint>> constraints_;
+  mjModel_* model_ = nullptr;
+  mjData_* data_ = nullptr;
+  std::vector<int> object_qpos_;  ///< qpos address of each object's free joint
+  std::vector<int> object_dof_;
+  std::vector<GeomOwner> owner_;
+  std::vector<int> owner_index_;
+  int approach_qpos_ = -1, finger_qpos_[2] = {-1, -1};
+  int lift_actuator_ = -1, approach_actuator_ = -1, finger_actuator_[2] = {-1, -1};
 };
-
-/// Collision shape of a model: a compound of its convex parts. Hulls of at most 48 vertices
-/// get polyhedral features when @p polyhedral (separating-axis contacts) and margin @p margin;
-/// larger hulls use GJK with a 3 mm margin taken inside the hull.
-std::unique_ptr<btCollisionShape> makeObjectShape(const ObjectModel& model, double margin, bool polyhedral,
-                                                  std::vector<std::unique_ptr<btCollisionShape>>& children);
-
-btTransform toBullet(const Eigen::Isometry3d& pose);
-Eigen::Isometry3d fromBullet(const btTransform& t);
 
 }  // namespace sim
 }  // namespace haf_grasp

@@ -1,4 +1,4 @@
-// Scenes on a table (table top at z = 0, z up, "world frame"): generation with Bullet
+// Scenes on a table (table top at z = 0, z up, "world frame"): generation with MuJoCo
 // settling, and the scene JSON (ground truth: object names, mesh sources, poses).
 #pragma once
 
@@ -59,7 +59,7 @@ struct SceneParameters {
   SceneType type = SceneType::kPile;
   int num_objects = 5;               ///< objects to place (single: always 1)
   double workspace_half = 0.15;      ///< [m] objects are placed in [-w, w]^2
-  double time_step = 1.0 / 240.0;    ///< [s] fixed Bullet step
+  double time_step = 0.002;          ///< [s] fixed MuJoCo step (gravity only: coarser than the judge's)
   double max_settle_time = 20.0;     ///< [s] simulated, per settling phase; not at rest by then => kUnsettleable
   double rest_linear_speed = 0.005;  ///< [m/s] every object slower than this ...
   double rest_angular_speed = 0.05;  ///< [rad/s] ... and this counts as at rest

@@ -5,7 +5,7 @@
 // (buildWindowGrid, so training sees exactly what detection sees), pick candidate windows,
 // turn each into the grasp the detector would output for it (centre = window centre on the
 // top surface, vertical approach, closing axis = roll, fully open) and let GraspJudge execute
-// it in Bullet. success => +1, anything else (approach collision, empty, slipped) => -1.
+// it in MuJoCo. success => +1, anything else (approach collision, empty, slipped) => -1.
 #pragma once
 
 #include "haf_grasp/core/window_grid.hpp"
