@@ -115,7 +115,8 @@ void writeHand(std::ostringstream& x, const HandSpec& h, const PhysicsParameters
     // Finger speed: the motor force against joint damping gives closing_speed when free.
     x << " <body name=\"finger" << f << "\" pos=\"" << sign * finger_offset << " 0 " << -g.finger_depth / 2 << "\">\n"
       << "  <joint name=\"finger" << f << "\" type=\"slide\" axis=\"" << -sign << " 0 0\" limited=\"true\" range=\"0 "
-      << travel << "\" damping=\"" << g.closing_force / g.closing_speed << "\"/>\n"
+      << travel << "\" damping=\"" << g.closing_force / g.closing_speed << "\" armature=\"" << h.finger_armature
+      << "\"/>\n"
       << "  <geom name=\"finger" << f << "\" type=\"box\" size=\"" << g.finger_thickness / 2 << ' ' << g.finger_width / 2
       << ' ' << g.finger_depth / 2 << "\" mass=\"" << g.finger_mass << "\" condim=\"4\" friction=\"" << g.finger_friction
       << ' ' << kTorsionalFriction << ' ' << p.rolling_friction << "\"/>\n"

@@ -45,6 +45,9 @@ struct HandSpec {
   double approach_max = 0.1;
   double palm_mass = 0.73;          ///< [kg] (Franka hand: 0.73 kg)
   double servo_stiffness = 2e4;     ///< [N/m] lift/approach position servo
+  /// [kg] reflected inertia of each finger's drive (MuJoCo joint armature): a geared finger
+  /// does not yield like a free 15 g body; without it light fingers let squeezed balls pop out.
+  double finger_armature = 0.1;
 };
 
 class PhysicsWorld {
