@@ -6,8 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <cstdio>
-#include <cstdlib>
 
 namespace haf_grasp {
 namespace sim {
@@ -15,8 +13,8 @@ namespace sim {
 namespace {
 
 /// [m] pad gap below which the fingers count as closed on nothing: the joint limits stop
-/// them 1 mm apart.
-constexpr double kClosedGap = 0.002;
+/// them 3 mm apart.
+constexpr double kClosedGap = 0.004;
 /// [m] margin of the approach joint's range beyond the sweep.
 constexpr double kRangeMargin = 0.01;
 
@@ -112,11 +110,6 @@ void close(PhysicsWorld& world, const GripperParameters& g, const JudgeParameter
   for (int step = 1; step <= max_close; ++step) {
     world.step();
     ++result.sim_steps;
-    if (std::getenv("HAF_DEBUG") && step % 20 == 0) {  // DEBUG
-      std::fprintf(stderr, "close t %.3f z %.4f x %.4f f %.4f %.4f:", world.time(), world.objectPose(0).translation().z(), world.objectPose(0).translation().x(), world.fingerTravel(0), world.fingerTravel(1));
-      for (const auto& c : world.contacts()) { int a, b; std::fprintf(stderr, " [%d-%d %.4f]", (int)world.owner(c.geom1, &a), (int)world.owner(c.geom2, &b), c.distance); }
-      std::fprintf(stderr, "\n");
-    }
     if (step % window != 0) continue;
     const double p0 = world.fingerTravel(0), p1 = world.fingerTravel(1);
     const bool still = std::abs(p0 - last[0]) < 2e-4 && std::abs(p1 - last[1]) < 2e-4;
@@ -144,10 +137,6 @@ void liftAndHold(PhysicsWorld& world, const JudgeParameters& p, JudgeResult& res
   for (int step = 1; step <= lift_steps; ++step) {
     world.setLiftTarget(p.lift_height * step / lift_steps);
     world.step();
-    if (std::getenv("HAF_DEBUG") && step % 100 == 0) {  // DEBUG
-      int nf = 0; for (const auto& c : world.contacts()) { int a, b; if (world.owner(c.geom1, &a) == GeomOwner::kFinger || world.owner(c.geom2, &b) == GeomOwner::kFinger) ++nf; }
-      std::fprintf(stderr, "t %.3f z %.4f f %.4f %.4f nfc %d ncon %zu\n", world.time(), world.objectPose(0).translation().z(), world.fingerTravel(0), world.fingerTravel(1), nf, world.contacts().size());
-    }
   }
   const int hold_steps = static_cast<int>(std::lround(p.hold_time / p.time_step));
   world.step(hold_steps);

@@ -16,6 +16,9 @@ namespace {
 constexpr const char* kSolimp = "0.95 0.99 0.001";
 constexpr double kTorsionalFriction = 0.005;  ///< [m] patch-radius-like torsional coefficient (MuJoCo default)
 constexpr double kTableThickness = 0.05;      ///< [m] drawn only; the table collides as a plane
+/// [m] pad distance at the fingers' closing stops (wider than the contacts' softness, so a
+/// block pushed against one stop is not squeezed by the other finger).
+constexpr double kFingerStopGap = 0.003;
 
 std::string vec(const Eigen::Vector3d& v) {
   std::ostringstream s;
@@ -99,7 +102,7 @@ void writeHand(std::ostringstream& x, const HandSpec& h, const PhysicsParameters
   const GripperParameters& g = h.gripper;
   const Eigen::Vector3d lift_axis = h.pose.rotation().transpose() * Eigen::Vector3d::UnitZ();
   const double finger_offset = h.opening / 2 + g.finger_thickness / 2;
-  const double travel = std::max(0.0, h.opening / 2 - 0.0005);
+  const double travel = std::max(0.0, h.opening / 2 - kFingerStopGap / 2);
   // Stiff servos, critically damped for the moving mass (joint damping is implicit in Euler).
   const double moving_mass = h.palm_mass + 2 * g.finger_mass;
   const double servo_damping = 2.0 * std::sqrt(h.servo_stiffness * (moving_mass + 1.0));

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <sys/stat.h>
 
 using namespace haf_grasp;
 using namespace haf_grasp::sim;
@@ -36,7 +38,91 @@ Grasp topGrasp(const Eigen::Vector3d& centre, const Eigen::Vector3d& closing = E
   return g;
 }
 
+std::string sharedYcb() { return std::string(HAF_SHARED_DIR) + "/data/objects/ycb"; }
+
+/// @p model alone on the table, dropped from @p orientation and settled.
+Scene settledAlone(const ObjectModel& model, const Eigen::Matrix3d& orientation = Eigen::Matrix3d::Identity()) {
+  Scene s;
+  SceneObject o;
+  o.model = std::make_shared<const ObjectModel>(model);
+  o.pose.linear() = orientation;
+  Eigen::Vector3d lowest = Eigen::Vector3d::Constant(1.0);
+  for (const auto& part : model.convex_parts)
+    for (const auto& v : part) lowest = lowest.cwiseMin(orientation * v);
+  o.pose.translation() = Eigen::Vector3d(0, 0, -lowest.z() + 0.002);
+  s.objects.push_back(o);
+  settleScene(s, SceneParameters{});
+  return s;
+}
+
+/// The oracle top grasp of a lone settled object: centre over the horizontal centroid of its
+/// collision vertices, closing along the narrowest horizontal direction (1 degree steps),
+/// depth min(3 cm, height - 1 cm) below the top. @p width receives the narrowest extent.
+Grasp oracleTopGrasp(const Scene& s, double* width) {
+  std::vector<Eigen::Vector3d> points;
+  for (const auto& part : s.objects[0].model->convex_parts)
+    for (const auto& v : part) points.push_back(s.objects[0].pose * v);
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  double top = 0.0;
+  for (const auto& p : points) {
+    centroid += p.head<2>() / static_cast<double>(points.size());
+    top = std::max(top, p.z());
+  }
+  double best = 1e9, best_angle = 0.0;
+  for (int a = 0; a < 180; ++a) {
+    const Eigen::Vector2d u(std::cos(a * M_PI / 180), std::sin(a * M_PI / 180));
+    double lo = 1e9, hi = -1e9;
+    for (const auto& p : points) {
+      lo = std::min(lo, u.dot(p.head<2>()));
+      hi = std::max(hi, u.dot(p.head<2>()));
+    }
+    if (hi - lo < best) {
+      best = hi - lo;
+      best_angle = a * M_PI / 180;
+    }
+  }
+  *width = best;
+  Grasp g = topGrasp(Eigen::Vector3d(centroid.x(), centroid.y(), top - std::min(0.03, top - 0.01)),
+                     Eigen::Vector3d(std::cos(best_angle), std::sin(best_angle), 0));
+  g.opening_width = 0.0;  // fully open
+  return g;
+}
+
 }  // namespace
+
+TEST(SimJudge, OracleTopGraspsOnFiveYcbShapesSucceedAndBesideIsEmpty) {
+  struct stat st;
+  ASSERT_EQ(::stat((sharedYcb() + "/masses.tsv").c_str(), &st), 0) << "shared YCB objects needed: " << sharedYcb();
+  const auto models = loadObjectFolder(sharedYcb());
+  auto find = [&](const std::string& name) {
+    for (const auto& m : models)
+      if (m.name == name) return m;
+    throw std::runtime_error("no " + name);
+  };
+  const Eigen::Matrix3d on_side = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const std::pair<std::string, Eigen::Matrix3d> cases[] = {
+      {"009_gelatin_box", Eigen::Matrix3d::Identity()},  // box
+      {"007_tuna_fish_can", on_side},                    // cylinder, lying on its side
+      {"056_tennis_ball", Eigen::Matrix3d::Identity()},  // sphere-like
+      {"065-a_cups", Eigen::Matrix3d::Identity()},       // a cup (the set has no handled mug)
+      {"044_flat_screwdriver", Eigen::Matrix3d::Identity()}};  // flat tool
+  const GraspJudge judge(generic());
+  for (const auto& [name, orientation] : cases) {
+    const Scene s = settledAlone(find(name), orientation);
+    double width = 0.0;
+    const Grasp g = oracleTopGrasp(s, &width);
+    ASSERT_LT(width, generic().max_opening) << name << " is not graspable in this pose";
+    const JudgeResult r = judge.judge(s, g);
+    EXPECT_EQ(toString(r.outcome), "success") << name;
+    EXPECT_EQ(r.held_ids, std::vector<int>{0}) << name;
+    EXPECT_NEAR(r.final_opening, width, 0.006) << name << ": the pads stopped on the object";
+    // 10 cm beside the object along the closing direction (its narrowest, < 8 cm): the near
+    // finger passes 1 cm or more outside it and closes away from it.
+    Grasp beside = g;
+    beside.center += 0.10 * g.closing.normalized();
+    EXPECT_EQ(toString(judge.judge(s, beside).outcome), "empty") << name;
+  }
+}
 
 TEST(SimJudge, CentredTopGraspOnCubeSucceeds) {
   const Scene s = sceneWith({box(3, Eigen::Vector3d::Constant(0.025), Eigen::Vector3d::Zero())});
@@ -52,7 +138,7 @@ TEST(SimJudge, GraspAwayFromObjectsIsEmpty) {
   const JudgeResult r = GraspJudge(generic()).judge(s, topGrasp(Eigen::Vector3d(0.0, 0.15, 0.05)));
   EXPECT_EQ(toString(r.outcome), "empty");
   EXPECT_TRUE(r.held_ids.empty());
-  EXPECT_LT(r.final_opening, 0.002);
+  EXPECT_LT(r.final_opening, 0.004);
 }
 
 TEST(SimJudge, FingerHittingTallNeighbourIsApproachCollision) {
@@ -66,15 +152,17 @@ TEST(SimJudge, FingerHittingTallNeighbourIsApproachCollision) {
             "success");
 }
 
-TEST(SimJudge, BoxWiderThanOpeningFails) {
+TEST(SimJudge, AcrossBoxWiderThanOpeningIsApproachCollision) {
   const Scene s = sceneWith({box(0, Eigen::Vector3d(0.06, 0.06, 0.03), Eigen::Vector3d::Zero())});
-  const JudgeResult r = GraspJudge(generic()).judge(s, topGrasp(Eigen::Vector3d(0, 0, 0.06)));
-  EXPECT_NE(r.outcome, GraspOutcome::kSuccess) << toString(r.outcome);
+  // Centre 3 cm below the top: the open fingers land on the 12 cm wide top face.
+  const JudgeResult r = GraspJudge(generic()).judge(s, topGrasp(Eigen::Vector3d(0, 0, 0.03)));
+  EXPECT_EQ(toString(r.outcome), "approach_collision");
+  EXPECT_EQ(r.collision_with, "object 0");
   // The same box is graspable by a gripper that opens wide enough.
   GripperParameters wide = generic();
   wide.max_opening = 0.14;
   wide.palm_width = 0.18;
-  Grasp g = topGrasp(Eigen::Vector3d(0, 0, 0.06));
+  Grasp g = topGrasp(Eigen::Vector3d(0, 0, 0.03));
   g.opening_width = 0.14;
   EXPECT_EQ(toString(GraspJudge(wide).judge(s, g).outcome), "success");
 }
@@ -107,6 +195,81 @@ TEST(SimJudge, SameInputsSameResult) {
   EXPECT_EQ(a.sim_steps, b.sim_steps);
   EXPECT_EQ(a.final_opening, b.final_opening);  // bit-identical
   EXPECT_EQ(a.insertion, b.insertion);
+}
+
+TEST(SimJudge, SameSeedSameSceneSameOutcomes) {
+  SceneParameters p;
+  p.type = SceneType::kPile;
+  p.num_objects = 4;
+  const Scene a = generateScene(ObjectSet::fromSpec("procedural:box,cylinder,sphere"), p, 3);
+  const Scene b = generateScene(ObjectSet::fromSpec("procedural:box,cylinder,sphere"), p, 3);
+  ASSERT_EQ(sceneToJson(a), sceneToJson(b));
+  const GraspJudge judge(generic());
+  for (std::size_t i = 0; i < a.objects.size(); ++i) {
+    const Grasp g = topGrasp(a.objects[i].pose.translation());
+    Scene after_a, after_b;
+    const JudgeResult ra = judge.judge(a, g, &after_a);
+    const JudgeResult rb = judge.judge(b, g, &after_b);
+    EXPECT_EQ(ra.outcome, rb.outcome);
+    EXPECT_EQ(ra.held_ids, rb.held_ids);
+    EXPECT_EQ(ra.sim_steps, rb.sim_steps);
+    EXPECT_EQ(ra.final_opening, rb.final_opening);  // bit-identical
+    EXPECT_EQ(sceneToJson(after_a), sceneToJson(after_b));
+  }
+}
+
+TEST(SimJudge, PushedStaysPushed) {
+  // A 3 cm ball beside the grasp centre, overlapping only the edge of finger 0's pad: closing
+  // pushes it out of the fingers' path (+x, +y), both fingers reach their stops, nothing is held.
+  std::vector<Eigen::Vector3d> sphere;
+  for (int i = 0; i <= 12; ++i)
+    for (int j = 0; j < 24; ++j) {
+      const double th = M_PI * i / 12, ph = 2 * M_PI * j / 24;
+      sphere.emplace_back(0.015 * std::sin(th) * std::cos(ph), 0.015 * std::sin(th) * std::sin(ph), 0.015 * std::cos(th));
+    }
+  SceneObject ball;
+  ball.model = std::make_shared<const ObjectModel>(makeMeshModel("ball", "test:ball", convexHull(sphere), 0.05));
+  ball.pose.translation() = Eigen::Vector3d(-0.022, 0.02, 0.015);
+  const Scene s = sceneWith({ball});
+  Scene after;
+  const JudgeResult r = GraspJudge(generic()).judge(s, topGrasp(Eigen::Vector3d(0, 0, 0.03)), &after);
+  EXPECT_EQ(toString(r.outcome), "empty");
+  EXPECT_TRUE(r.touched_ids.empty());  // pushed clear of the pads
+  ASSERT_EQ(after.objects.size(), 1u);
+  const Eigen::Vector3d moved = after.objects[0].pose.translation() - s.objects[0].pose.translation();
+  EXPECT_GT(moved.y(), 0.005) << "the ball should be where the finger pushed it";
+  EXPECT_NEAR(after.objects[0].pose.translation().z(), 0.015, 0.002);  // on the table
+  EXPECT_DOUBLE_EQ(s.objects[0].pose.translation().y(), 0.02);         // the input is untouched
+  // A held object leaves the scene.
+  const Scene cube = sceneWith({box(3, Eigen::Vector3d::Constant(0.025), Eigen::Vector3d::Zero())});
+  Scene cleared;
+  ASSERT_EQ(toString(GraspJudge(generic()).judge(cube, topGrasp(Eigen::Vector3d(0, 0, 0.05)), &cleared).outcome), "success");
+  EXPECT_TRUE(cleared.objects.empty());
+}
+
+TEST(SimJudge, NonPhysicalGripperValuesAreNamed) {
+  const std::string good = std::string(HAF_SOURCE_DIR) + "/config/grippers/generic_8cm.yaml";
+  std::ifstream in(good);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::pair<std::string, std::string> cases[] = {{"closing_force", "-70.0"}, {"max_opening", "0.0"}, {"max_opening", "-0.01"}};
+  for (const auto& [key, value] : cases) {
+    std::string edited = text;
+    const auto at = edited.find("\n" + key + ":");
+    ASSERT_NE(at, std::string::npos) << key;
+    const auto end = edited.find('\n', at + 1);
+    edited.replace(at, end - at, "\n" + key + ": " + value);
+    const std::string path = ::testing::TempDir() + "/nonphysical_gripper.yaml";
+    std::ofstream(path) << edited;
+    try {
+      loadGripper(path);
+      FAIL() << key << " = " << value << " accepted";
+    } catch (const SimError& e) {
+      EXPECT_EQ(e.code(), SimErrorCode::kBadInput);
+      EXPECT_NE(std::string(e.what()).find("nonphysical_gripper.yaml"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("'" + key + "'"), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(SimJudge, ShippedGrippersLoadAndBadFilesAreNamed) {

@@ -102,6 +102,30 @@ TEST(SimMesh, BadMeshesNameTheFile) {
   }
 }
 
+TEST(SimObjects, DegeneratePartOrNoVolumeIsRefusedWithTheFileNamed) {
+  const std::string dir = tempDir("sim_mesh_degenerate_part");
+  // A tetrahedron plus a separate flat triangle: the triangle would be a collision part with
+  // no volume (no mass, no contacts), so the file is refused rather than silently thinned.
+  writeText(dir + "/with_flat_part.obj",
+            "v 0 0 0\nv 0.05 0 0\nv 0 0.05 0\nv 0 0 0.05\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n"
+            "v 0.1 0 0\nv 0.15 0 0\nv 0.1 0.05 0\nf 5 6 7\n");
+  // A tilted sheet: its bounding box is not thin, but it encloses no volume.
+  writeText(dir + "/tilted_sheet.obj", "v 0 0 0\nv 0.05 0 0\nv 0 0.05 0.05\nv 0.05 0.05 0.05\nf 1 2 3\nf 2 4 3\n");
+  const std::pair<const char*, const char*> cases[] = {{"with_flat_part.obj", "part 2 of 2"}, {"tilted_sheet.obj", "part 1 of 1"}};
+  for (const auto& [file, part] : cases) {
+    try {
+      loadMeshModel(dir + "/" + file, 0.1);
+      FAIL() << file << " accepted";
+    } catch (const SimError& e) {
+      EXPECT_EQ(e.code(), SimErrorCode::kBadMesh);
+      EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "one line: " << e.what();
+    }
+  }
+  EXPECT_THROW(loadMeshModel(dir + "/with_flat_part.obj", 0.0), SimError);
+}
+
 TEST(SimObjects, FolderNeedsEveryMass) {
   const std::string dir = tempDir("sim_folder_mass");
   writeText(dir + "/a.stl", kAsciiTetra);
@@ -235,6 +259,31 @@ TEST(SimScene, TooManyPackedObjectsFailsInsteadOfLooping) {
     EXPECT_EQ(e.code(), SimErrorCode::kUnsettleable);
     EXPECT_NE(std::string(e.what()).find("cannot place"), std::string::npos) << e.what();
   }
+}
+
+TEST(SimScene, SceneThatCannotComeToRestIsANamedError) {
+  // A box 1 m above the table is still falling after 0.3 s of simulated time.
+  Scene scene;
+  scene.seed = 42;
+  SceneObject o;
+  o.model = std::make_shared<const ObjectModel>(makeBoxModel("falling", Eigen::Vector3d::Constant(0.02), 0.1));
+  o.pose.translation() = Eigen::Vector3d(0, 0, 1.0);
+  scene.objects.push_back(o);
+  SceneParameters p;
+  p.max_settle_time = 0.3;
+  try {
+    settleScene(scene, p);
+    FAIL() << "a falling object counted as settled";
+  } catch (const SimError& e) {
+    EXPECT_EQ(e.code(), SimErrorCode::kUnsettleable);
+    EXPECT_NE(std::string(e.what()).find("seed 42"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("did not come to rest"), std::string::npos) << e.what();
+  }
+  // With time enough it lands on the table (object frame = bounding-box centre).
+  p.max_settle_time = 5.0;
+  settleScene(scene, p);
+  ASSERT_EQ(scene.objects.size(), 1u);
+  EXPECT_NEAR(scene.objects[0].pose.translation().z(), 0.02, 0.001);
 }
 
 TEST(SimScene, SharedYcbPileSettles) {

@@ -33,7 +33,7 @@ struct JudgeParameters {
   double penetration_tolerance = 0.0005;  ///< [m] shallower overlaps are not contacts
   double max_close_time = 1.0;       ///< [s] closing stops earlier once the fingers stop moving
   double lift_height = 0.15;         ///< [m]
-  double lift_speed = 0.15;          ///< [m/s]
+  double lift_speed = 0.3;           ///< [m/s] (a Franka arm moves up to 1.7 m/s)
   double hold_time = 1.0;            ///< [s]
   double held_height = 0.10;         ///< [m] an object this much higher than before is held
   /// [s] 0.5 ms: at 1 ms a 140 N squeeze ejects 1-5 g objects (feasibility run, MuJoCo 2.2.2).
