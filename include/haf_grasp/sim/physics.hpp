@@ -30,7 +30,7 @@ struct PhysicsParameters {
   double gravity = 9.81;             ///< [m/s^2]
   double object_friction = 0.6;      ///< sliding Coulomb coefficient; MuJoCo takes the larger of two geoms'
   double table_friction = 0.6;
-  double rolling_friction = 2e-5;    ///< [m] objects' rolling friction (stops spheres creeping)
+  double rolling_friction = 1e-4;    ///< [m] rolling friction (MuJoCo's default): balls and cans lying on their side come to rest
 };
 
 /// The hand, built into the world when judging (gripper frame: see gripper.hpp).
