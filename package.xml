@@ -17,7 +17,6 @@
   <depend>libsvm-dev</depend>
   <depend>nlohmann-json-dev</depend>
   <depend>libpng-dev</depend>
-  <depend>bullet</depend>
   <!-- physics judge (MuJoCo C API) -->
   <depend>libmujoco-dev</depend>
   <depend>yaml-cpp</depend>
