@@ -30,7 +30,10 @@ struct PhysicsParameters {
   double gravity = 9.81;             ///< [m/s^2]
   double object_friction = 0.6;      ///< sliding Coulomb coefficient; MuJoCo takes the larger of two geoms'
   double table_friction = 0.6;
-  double rolling_friction = 1e-4;    ///< [m] rolling friction (MuJoCo's default): balls and cans lying on their side come to rest
+  /// [m] rolling friction (torque / normal force), on the table: a ball of radius r with a
+  /// rolling-resistance coefficient c has c r; c = 0.005, r = 6 cm gives 3e-4. Lower values let
+  /// a lone ball or a cup on its side roll for more than 20 s.
+  double rolling_friction = 3e-4;
 };
 
 /// The hand, built into the world when judging (gripper frame: see gripper.hpp).
