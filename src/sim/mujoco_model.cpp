@@ -87,11 +87,11 @@ void writeStatic(std::ostringstream& x, const Scene& scene, const PhysicsParamet
   }
 }
 
-void writeObjects(std::ostringstream& x, const Scene& scene) {
+void writeObjects(std::ostringstream& x, const Scene& scene, const HandSpec* hand) {
   // Uniform density over the collision parts; PhysicsWorld scales each body to the object's mass.
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const auto& o = scene.objects[i];
-    x << "<body name=\"object" << i << "\" " << pose(o.pose) << ">\n<freejoint/>\n";
+    x << "<body name=\"object" << i << "\" " << pose(o.pose) << ">\n" << (frozenObject(o, hand) ? "" : "<freejoint/>\n");
     for (std::size_t k = 0; k < o.model->convex_parts.size(); ++k)
       x << " <geom type=\"mesh\" mesh=\"m" << i << '_' << k << "\" density=\"1000\"/>\n";
     x << "</body>\n";
@@ -145,13 +145,19 @@ void writeActuators(std::ostringstream& x, const HandSpec& h, const PhysicsParam
 
 }  // namespace
 
+bool frozenObject(const SceneObject& object, const HandSpec* hand) {
+  if (!hand) return false;
+  const double distance = (object.pose.translation() - hand->pose.translation()).head<2>().norm();
+  return distance - object.model->halfExtents().norm() > hand->dynamic_radius;
+}
+
 std::string sceneMjcf(const Scene& scene, const PhysicsParameters& params, const HandSpec* hand) {
   std::ostringstream x;
   writeHeader(x, scene, params, hand);
   writeMeshes(x, scene);
   x << "<worldbody>\n";
   writeStatic(x, scene, params);
-  writeObjects(x, scene);
+  writeObjects(x, scene, hand);
   if (hand) writeHand(x, *hand, params);
   x << "</worldbody>\n";
   if (hand) writeActuators(x, *hand, params);

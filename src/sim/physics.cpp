@@ -67,6 +67,12 @@ PhysicsWorld::PhysicsWorld(const Scene& scene, const PhysicsParameters& params, 
   data_ = mj_makeData(model_);
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const int body = id(model_, mjOBJ_BODY, "object" + std::to_string(i));
+    frozen_pose_.push_back(scene.objects[i].pose);
+    if (frozenObject(scene.objects[i], hand)) {
+      object_qpos_.push_back(-1);
+      object_dof_.push_back(-1);
+      continue;
+    }
     // Uniform density over the parts, scaled to the object's mass.
     const double scale = scene.objects[i].model->mass / model_->body_mass[body];
     model_->body_mass[body] *= scale;
@@ -120,6 +126,7 @@ void PhysicsWorld::forwardKinematics() { mj_fwdPosition(model_, data_); }
 
 bool PhysicsWorld::atRest(double linear_speed, double angular_speed) const {
   for (int dof : object_dof_) {
+    if (dof < 0) continue;
     const Eigen::Map<const Eigen::Vector3d> v(data_->qvel + dof), w(data_->qvel + dof + 3);
     if (v.norm() > linear_speed || w.norm() > angular_speed) return false;
   }
@@ -127,6 +134,7 @@ bool PhysicsWorld::atRest(double linear_speed, double angular_speed) const {
 }
 
 Eigen::Isometry3d PhysicsWorld::objectPose(std::size_t index) const {
+  if (object_qpos_[index] < 0) return frozen_pose_[index];
   const double* q = data_->qpos + object_qpos_[index];
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = Eigen::Vector3d(q[0], q[1], q[2]);

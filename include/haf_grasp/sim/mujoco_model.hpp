@@ -16,5 +16,8 @@ namespace sim {
 
 std::string sceneMjcf(const Scene& scene, const PhysicsParameters& params, const HandSpec* hand);
 
+/// True if @p object is static in a world with @p hand (see HandSpec::dynamic_radius).
+bool frozenObject(const SceneObject& object, const HandSpec* hand);
+
 }  // namespace sim
 }  // namespace haf_grasp

@@ -51,6 +51,10 @@ struct HandSpec {
   /// [kg] reflected inertia of each finger's drive (MuJoCo joint armature): a geared finger
   /// does not yield like a free 15 g body; without it light fingers let squeezed balls pop out.
   double finger_armature = 0.1;
+  /// [m] objects whose bounding sphere lies wholly outside this vertical cylinder around the
+  /// grasp centre are frozen (static) while judging: far objects of a pile cost contacts but
+  /// cannot take part in the grasp. Their poses come back unchanged.
+  double dynamic_radius = 0.12;
 };
 
 class PhysicsWorld {
@@ -93,7 +97,8 @@ class PhysicsWorld {
   PhysicsParameters params_;
   mjModel_* model_ = nullptr;
   mjData_* data_ = nullptr;
-  std::vector<int> object_qpos_;  ///< qpos address of each object's free joint
+  std::vector<int> object_qpos_;  ///< qpos address of each object's free joint, -1 if frozen
+  std::vector<Eigen::Isometry3d> frozen_pose_;
   std::vector<int> object_dof_;
   std::vector<GeomOwner> owner_;
   std::vector<int> owner_index_;
