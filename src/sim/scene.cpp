@@ -188,6 +188,7 @@ bool restedSince(const PhysicsWorld& world, std::vector<Eigen::Isometry3d>& befo
 int settleScene(Scene& scene, const SceneParameters& params) {
   PhysicsParameters pp;
   pp.time_step = params.time_step;
+  pp.noslip_iterations = params.noslip_iterations;
   PhysicsWorld world(scene, pp);
   const int chunk = std::max(1, static_cast<int>(std::lround(0.1 / params.time_step)));
   const int max_steps = static_cast<int>(std::lround(params.max_settle_time / params.time_step));

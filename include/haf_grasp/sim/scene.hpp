@@ -60,6 +60,9 @@ struct SceneParameters {
   int num_objects = 5;               ///< objects to place (single: always 1)
   double workspace_half = 0.15;      ///< [m] objects are placed in [-w, w]^2
   double time_step = 0.002;          ///< [s] fixed MuJoCo step (gravity only: coarser than the judge's)
+  /// Post-solve friction passes: without them, objects leaning on each other creep for many
+  /// seconds (MuJoCo's soft friction), and some piles never meet the rest test.
+  int noslip_iterations = 5;
   double max_settle_time = 20.0;     ///< [s] simulated, per settling phase; not at rest by then => kUnsettleable
   double rest_linear_speed = 0.005;  ///< [m/s] every object slower than this ...
   double rest_angular_speed = 0.05;  ///< [rad/s] ... and this counts as at rest
