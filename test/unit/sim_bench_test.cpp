@@ -3,6 +3,8 @@
 #include "haf_grasp/sim/benchmark.hpp"
 #include "haf_grasp/sim/error.hpp"
 
+#include "test_util.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -46,15 +48,8 @@ struct CliRun {
 };
 
 CliRun run(const std::string& args) {
-  const std::string cmd = std::string(HAF_SIM_BIN) + " " + args + " 2>&1";
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  CliRun r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof(buf), pipe)) > 0) r.output.append(buf, n);
-  const int status = ::pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  const test::CommandResult r = test::runCommandMerged(std::string(HAF_SIM_BIN) + " " + args);
+  return {r.code, r.out};
 }
 
 std::string tempDir(const std::string& name) {

@@ -50,5 +50,18 @@ inline CommandResult runCommand(const std::string& cmd, const std::string& scrat
   return r;
 }
 
+/// Runs a shell command with no standard input; stdout and stderr merged into `out`.
+inline CommandResult runCommandMerged(const std::string& cmd) {
+  CommandResult r;
+  FILE* p = popen((cmd + " 2>&1 </dev/null").c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
 }  // namespace test
 }  // namespace haf_grasp
