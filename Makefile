@@ -24,8 +24,12 @@ CATKIN := cd $(WS) && catkin_make -j$(JOBS) -DPYTHON_EXECUTABLE=/usr/bin/python3
 deps:
 	@bash $(ROOT)/scripts/install_deps.sh
 
+# The devel python folder exists before the first configure: catkin snapshots the environment
+# for run_tests (build/catkin_generated/setup_cached.sh) at configure time, and a folder that
+# does not exist yet is left out of PYTHONPATH, so python rostests of a fresh clone could not
+# import haf_grasp.msg / haf_grasp.cfg.
 build: deps
-	@mkdir -p $(WS)/src && ln -sfn $(ROOT) $(WS)/src/haf_grasp
+	@mkdir -p $(WS)/src $(WS)/devel/lib/python3/dist-packages && ln -sfn $(ROOT) $(WS)/src/haf_grasp
 	@$(CATKIN) > $(WS)/build.log 2>&1 || { tail -n 60 $(WS)/build.log; echo "build failed (full log: $(WS)/build.log)"; exit 1; }
 	@echo "built: $(BIN)"
 
