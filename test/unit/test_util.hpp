@@ -33,35 +33,31 @@ struct CommandResult {
   std::string out, err;
 };
 
-/// Runs a shell command with no standard input, capturing stdout and (through a file in
-/// `scratch_dir`) stderr.
-inline CommandResult runCommand(const std::string& cmd, const std::string& scratch_dir) {
-  const std::string err_file = scratch_dir + "/stderr.txt";
+/// Runs the shell command line `line` as given and returns its exit status and stdout.
+inline CommandResult runShell(const std::string& line) {
   CommandResult r;
-  FILE* p = popen((cmd + " 2>" + err_file + " </dev/null").c_str(), "r");
+  FILE* p = popen(line.c_str(), "r");
   if (!p) return r;
   std::array<char, 4096> buf;
   std::size_t n;
   while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
   const int status = pclose(p);
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+/// Runs a shell command with no standard input, capturing stdout and (through a file in
+/// `scratch_dir`) stderr.
+inline CommandResult runCommand(const std::string& cmd, const std::string& scratch_dir) {
+  const std::string err_file = scratch_dir + "/stderr.txt";
+  CommandResult r = runShell(cmd + " 2>" + err_file + " </dev/null");
   std::ifstream in(err_file);
   std::getline(in, r.err, '\0');
   return r;
 }
 
 /// Runs a shell command with no standard input; stdout and stderr merged into `out`.
-inline CommandResult runCommandMerged(const std::string& cmd) {
-  CommandResult r;
-  FILE* p = popen((cmd + " 2>&1 </dev/null").c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+inline CommandResult runCommandMerged(const std::string& cmd) { return runShell(cmd + " 2>&1 </dev/null"); }
 
 }  // namespace test
 }  // namespace haf_grasp
