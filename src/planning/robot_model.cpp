@@ -273,10 +273,17 @@ CollisionShape collisionShape(const urdf::Collision& c, const std::string& link,
 }
 
 // The whole link tree below `root` (parents before children) into m->links; link index by name.
+// @throw RobotModelError when a link is reached twice.
 std::map<std::string, int> readLinkTree(const urdf::LinkConstSharedPtr& root, RobotModel* m) {
   std::map<std::string, int> index;
   std::function<void(const urdf::LinkConstSharedPtr&, int)> add =
       [&](const urdf::LinkConstSharedPtr& l, int parent) {
+        // urdfdom accepts a link that is the child of two joints, and so cycles of parents.
+        if (index.count(l->name))
+          throw RobotModelError(Code::kMalformedUrdf,
+                                m->urdf_path + ": link '" + l->name +
+                                    "' is reached twice below base_link (two parent joints or "
+                                    "a cycle)");
         LinkInfo li;
         li.name = l->name;
         li.parent = parent;

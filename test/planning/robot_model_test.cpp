@@ -139,3 +139,46 @@ TEST(RobotModel, BadYamlIsNamed) {
   EXPECT_EQ(loadError(dir, "bad_yaml", &msg), RobotModelError::Code::kBadYaml);
   EXPECT_NE(msg.find("perpendicular"), std::string::npos) << msg;
 }
+
+// Parent cycles and links with two parent joints (urdfdom accepts both; the fuzz harness found
+// the first): a named error, not an endless walk or recursion.
+TEST(RobotModel, ParentCyclesAndTwoParentsAreMalformed) {
+  const std::string dir = copyRobot("pr2", "cycle");
+  auto joint = [](const std::string& name, const std::string& parent, const std::string& child) {
+    return "<joint name=\"" + name + "\" type=\"revolute\"><parent link=\"" + parent +
+           "\"/><child link=\"" + child +
+           "\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" velocity=\"1\" "
+           "effort=\"1\"/></joint>";
+  };
+  auto urdf = [](const std::string& links, const std::string& joints) {
+    return "<robot name=\"x\">" + links + joints + "</robot>";
+  };
+  const std::string base = "<link name=\"torso_lift_link\"/>",
+                    tip = "<link name=\"l_wrist_roll_link\"/>";
+  const std::string ab = "<link name=\"a\"/><link name=\"b\"/>";
+  struct Case {
+    std::string what, urdf, expect;
+  };
+  const Case cases[] = {
+      {"cycle above the tip",
+       urdf(base + ab + tip, joint("j1", "torso_lift_link", "a") + joint("j2", "a", "b") +
+                                 joint("j3", "b", "a") + joint("j4", "b", "l_wrist_roll_link")),
+       "cycle/robot.urdf"},  // refused by urdfdom or by the bounded walk
+      {"cycle beside the arm",
+       urdf(base + ab + tip, joint("j1", "torso_lift_link", "l_wrist_roll_link") +
+                                 joint("j2", "torso_lift_link", "a") + joint("j3", "a", "b") +
+                                 joint("j4", "b", "a")),
+       "reached twice"},
+      {"two parents",
+       urdf(base + "<link name=\"a\"/>" + tip, joint("j1", "torso_lift_link", "l_wrist_roll_link") +
+                                                   joint("j2", "torso_lift_link", "a") +
+                                                   joint("j3", "l_wrist_roll_link", "a")),
+       "link 'a' is reached twice"},
+  };
+  for (const Case& c : cases) {
+    writeFile(dir + "/cycle", "robot.urdf", c.urdf);
+    std::string msg;
+    EXPECT_EQ(loadError(dir, "cycle", &msg), RobotModelError::Code::kMalformedUrdf) << c.what;
+    EXPECT_NE(msg.find(c.expect), std::string::npos) << c.what << ": " << msg;
+  }
+}
