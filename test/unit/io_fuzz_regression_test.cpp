@@ -243,3 +243,33 @@ TEST(IoFuzzRegression, NegativeRangeFileIndexIsRefusedWithoutUndefinedBehaviour)
         << e.what();
   }
 }
+
+TEST(IoFuzzRegression, SupportVectorIndexPastTheFeaturesIsRefused) {
+  // Found by the model harness: a support-vector index that libsvm reads differently from the
+  // file check (libsvm reads "0x2" as 0 with strtol, the check as 2 with strtod) reached the
+  // support-vector matrix at column -1. Every index libsvm read is now checked too.
+  struct Case {
+    const char* sv;
+    const char* expect;
+  };
+  for (const Case& c : {Case{"1 0x1:0.5 2:-0.25\n", "support vector feature index out of range"},
+                        Case{"1 1:0.5 3:-0.25\n", "uses feature 3 but the feature file has only 2"},
+                        Case{"1 1:0.5 9999999:1\n", "uses feature 9999999"}}) {
+    const std::string d = dir() + "/model_sv_index";
+    std::filesystem::create_directories(d);
+    test::writeFile(d, "features.txt",
+                    "haf_grasp_features 1\nwindow 14\nhaf 1 0 0 13 13 -1 4 4 9 9\nhaf 1 0 0 6 13 "
+                    "-1 7 0 13 13\n");
+    test::writeFile(d, "range.txt", "x\n-1 1\n1 -1 2.5\n2 -3 1\n");
+    test::writeFile(d, "model.svm",
+                    std::string("svm_type c_svc\nkernel_type rbf\ngamma 0.5\nnr_class 2\n"
+                                "total_sv 2\nrho 0.1\nlabel 1 -1\nnr_sv 1 1\nSV\n") +
+                        c.sv + "-1 1:-0.5 2:0.75\n");
+    try {
+      GraspDetector::fromModelDir(d, DetectorParameters::top());
+      ADD_FAILURE() << "accepted: " << c.sv;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(c.expect), std::string::npos) << e.what();
+    }
+  }
+}
