@@ -54,10 +54,12 @@ void validateModelFile(const std::string& path, int expected_features) {
       if (values.size() != 1) fail(path, "bad kernel_type line");
       kernel = values[0];
     } else if (key == "nr_class") {
+      // Compared as double before any cast: a cast of an out-of-range double is undefined.
       if (values.size() != 1 || !parseDouble(values[0], v)) fail(path, "bad nr_class");
-      nr_class = static_cast<int>(v);
+      nr_class = v == 2.0 ? 2 : -1;
     } else if (key == "total_sv") {
-      if (values.size() != 1 || !parseDouble(values[0], v) || v < 1) fail(path, "bad total_sv");
+      if (values.size() != 1 || !parseDouble(values[0], v) || !(v >= 1 && v <= 1e9))
+        fail(path, "bad total_sv");
       total_sv = static_cast<long>(v);
     } else if (key == "rho" || key == "gamma" || key == "coef0" || key == "degree" ||
                key == "probA" || key == "probB" || key == "label" || key == "nr_sv") {
@@ -72,7 +74,7 @@ void validateModelFile(const std::string& path, int expected_features) {
     }
   }
   if (!have_sv) fail(path, "no 'SV' section (truncated or not a libsvm model)");
-  if (nr_class != 2) fail(path, "nr_class must be 2, got " + std::to_string(nr_class));
+  if (nr_class != 2) fail(path, "nr_class must be 2");
   if (total_sv < 1 || !have_rho || !have_label) fail(path, "header lacks total_sv, rho or label");
   if (kernel.empty()) fail(path, "header lacks kernel_type");
   long rows = 0;
@@ -91,6 +93,9 @@ void validateModelFile(const std::string& path, int expected_features) {
       if (colon == std::string::npos || !parseDouble(tok.substr(0, colon), idx) ||
           !parseDouble(tok.substr(colon + 1), val))
         fail(path, "support vector " + std::to_string(rows) + ": bad entry '" + tok + "'");
+      if (!(idx >= 1.0 && idx <= 2147483647.0))
+        fail(path, "support vector " + std::to_string(rows) + ": feature index '" +
+                       tok.substr(0, colon) + "' out of range");
       const int i = static_cast<int>(idx);
       if (i <= last)
         fail(path, "support vector " + std::to_string(rows) + ": indices not increasing");

@@ -273,3 +273,32 @@ TEST(IoFuzzRegression, SupportVectorIndexPastTheFeaturesIsRefused) {
     }
   }
 }
+
+TEST(IoFuzzRegression, HugeNumbersInTheModelHeaderAreRefusedWithoutUndefinedBehaviour) {
+  // Found by the model harness (UBSan): "nr_class 2.7e77" was cast to int. Under
+  // make test-sanitize a cast of an out-of-range double aborts this test.
+  struct Case {
+    std::string header, sv, expect;
+  };
+  const std::string sv_ok = "1 1:0.5 2:-0.25\n-1 1:-0.5 2:0.75\n";
+  for (const Case& c : {Case{"nr_class 2.7e77\ntotal_sv 2\n", sv_ok, "nr_class must be 2"},
+                        Case{"nr_class 2\ntotal_sv 1e300\n", sv_ok, "bad total_sv"},
+                        Case{"nr_class 2\ntotal_sv 2\n", "1 1e300:0.5\n-1 1:-0.5 2:0.75\n",
+                             "'1e300' out of range"}}) {
+    const std::string d = dir() + "/model_huge_numbers";
+    std::filesystem::create_directories(d);
+    test::writeFile(d, "features.txt",
+                    "haf_grasp_features 1\nwindow 14\nhaf 1 0 0 13 13 -1 4 4 9 9\nhaf 1 0 0 6 13 "
+                    "-1 7 0 13 13\n");
+    test::writeFile(d, "range.txt", "x\n-1 1\n1 -1 2.5\n2 -3 1\n");
+    test::writeFile(d, "model.svm",
+                    "svm_type c_svc\nkernel_type rbf\ngamma 0.5\n" + c.header +
+                        "rho 0.1\nlabel 1 -1\nnr_sv 1 1\nSV\n" + c.sv);
+    try {
+      GraspDetector::fromModelDir(d, DetectorParameters::top());
+      ADD_FAILURE() << "accepted: " << c.header;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(c.expect), std::string::npos) << e.what();
+    }
+  }
+}
