@@ -44,6 +44,7 @@
   <depend>kdl_parser</depend>
   <depend>orocos_kdl</depend>
   <depend>liburdfdom-dev</depend>
+  <depend>tinyxml2</depend>
   <depend>libfcl-dev</depend>
   <depend>libompl-dev</depend>
   <depend>octomap</depend>

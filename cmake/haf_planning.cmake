@@ -5,6 +5,7 @@ find_package(fcl REQUIRED)
 find_package(ompl REQUIRED)
 find_package(orocos_kdl REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(tinyxml2 REQUIRED)
 find_library(HAF_URDFDOM_MODEL_LIBRARY NAMES urdfdom_model REQUIRED)
 find_path(HAF_URDFDOM_INCLUDE_DIR urdf_parser/urdf_parser.h REQUIRED)
 
@@ -31,7 +32,7 @@ haf_add_ros_free_library(haf_grasp_planning
 target_include_directories(haf_grasp_planning SYSTEM PUBLIC
   ${HAF_URDFDOM_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})
 target_link_libraries(haf_grasp_planning PUBLIC haf_grasp_core
-  ${HAF_URDFDOM_MODEL_LIBRARY} ${orocos_kdl_LIBRARIES} fcl ${OMPL_LIBRARIES} yaml-cpp)
+  ${HAF_URDFDOM_MODEL_LIBRARY} ${orocos_kdl_LIBRARIES} fcl ${OMPL_LIBRARIES} yaml-cpp tinyxml2::tinyxml2)
 
 add_executable(haf_plan src/cli/haf_plan.cpp)
 target_link_libraries(haf_plan PRIVATE haf_grasp_planning)

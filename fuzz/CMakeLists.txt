@@ -31,6 +31,7 @@ find_path(LIBSVM_INCLUDE_DIR svm.h PATH_SUFFIXES libsvm REQUIRED)
 find_library(LIBSVM_LIBRARY NAMES svm REQUIRED)
 find_library(URDFDOM_MODEL_LIBRARY NAMES urdfdom_model REQUIRED)
 find_path(URDFDOM_INCLUDE_DIR urdf_parser/urdf_parser.h REQUIRED)
+find_package(tinyxml2 REQUIRED)
 
 set(src ${HAF_ROOT}/src)
 add_library(fuzz_core STATIC
@@ -51,7 +52,7 @@ target_link_libraries(fuzz_sim PUBLIC fuzz_core mujoco::mujoco ${YAML_CPP_LIBRAR
 
 add_library(fuzz_planning STATIC ${src}/planning/robot_model.cpp)
 target_include_directories(fuzz_planning SYSTEM PUBLIC ${URDFDOM_INCLUDE_DIR})
-target_link_libraries(fuzz_planning PUBLIC fuzz_core ${URDFDOM_MODEL_LIBRARY} ${YAML_CPP_LIBRARIES})
+target_link_libraries(fuzz_planning PUBLIC fuzz_core ${URDFDOM_MODEL_LIBRARY} ${YAML_CPP_LIBRARIES} tinyxml2::tinyxml2)
 
 add_library(fuzz_ros STATIC ${src}/ros/conversions.cpp)
 target_include_directories(fuzz_ros SYSTEM PUBLIC ${HAF_MSG_INCLUDE_DIR} /usr/include)

@@ -32,13 +32,9 @@ export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 run_one() {
   local h=$1
   mkdir -p "$build/corpus/$h" "$build/artifacts/$h" "$build/logs"
-  # urdfdom's parseURDF leaks on some malformed URDFs (doc/fuzzing.md, open finding): leaks are
-  # not checked for the robot harness; crashes and sanitizer errors are.
-  local leaks=1
-  [ "$h" = robot ] && leaks=0
-  ASAN_OPTIONS=${ASAN_OPTIONS/detect_leaks=1/detect_leaks=$leaks} nice -n 10 "$build/cmake/fuzz_$h" "$build/corpus/$h" "$build/seeds/$h" \
+  nice -n 10 "$build/cmake/fuzz_$h" "$build/corpus/$h" "$build/seeds/$h" \
     -max_total_time="$time_s" -runs="$([ "$runs" -gt 0 ] && echo "$runs" || echo -1)" \
-    -rss_limit_mb="${FUZZ_RSS_MB:-2048}" -timeout="${FUZZ_TIMEOUT:-10}" -print_final_stats=1 -detect_leaks=$leaks \
+    -rss_limit_mb="${FUZZ_RSS_MB:-2048}" -timeout="${FUZZ_TIMEOUT:-10}" -print_final_stats=1 -detect_leaks=1 \
     -artifact_prefix="$build/artifacts/$h/" > "$build/logs/$h.log" 2>&1
   echo $? > "$build/logs/$h.rc"
 }

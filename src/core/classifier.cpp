@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -35,6 +36,7 @@ void validateModelFile(const std::string& path, int expected_features) {
   int nr_class = -1;
   bool have_sv = false, have_rho = false, have_label = false;
   std::string kernel;
+  std::set<std::string> seen;
   while (std::getline(in, line)) {
     std::istringstream ls(line);
     std::string key;
@@ -43,6 +45,8 @@ void validateModelFile(const std::string& path, int expected_features) {
       have_sv = true;
       break;
     }
+    // libsvm allocates a header array each time its key appears and frees only the last.
+    if (!seen.insert(key).second) fail(path, "'" + key + "' appears twice in the header");
     std::string value;
     std::vector<std::string> values;
     while (ls >> value) values.push_back(value);

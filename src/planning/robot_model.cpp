@@ -3,6 +3,7 @@
 
 #include "haf_grasp/core/types.hpp"
 
+#include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 #include <yaml-cpp/yaml.h>
 
@@ -162,6 +163,43 @@ Yaml parseYaml(const std::string& yaml_path, const std::string& yaml_text) {
   }
   if (!y.root.IsMap()) throw RobotModelError(Code::kBadYaml, yaml_path + ": not a YAML map");
   return y;
+}
+
+// urdfdom links each parent to its children by shared_ptr: a link that is the child of two
+// joints, or a cycle of parents, makes a reference cycle that it never frees (found by the
+// robot fuzz harness), whether it then accepts the file or not. The joint tree is checked here
+// first, from the XML.
+void checkJointTree(const std::string& urdf_path, const std::string& xml) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS)
+    throw RobotModelError(Code::kMalformedUrdf,
+                          urdf_path + ": not well-formed XML (" + doc.ErrorName() + ")");
+  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  if (!robot) return;                                      // urdfdom names this error
+  std::map<std::string, std::string> parent_of, joint_of;  // child link -> parent link, joint
+  for (const auto* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const auto* parent = j->FirstChildElement("parent");
+    const auto* child = j->FirstChildElement("child");
+    const char* p = parent ? parent->Attribute("link") : nullptr;
+    const char* c = child ? child->Attribute("link") : nullptr;
+    if (!p || !c) continue;  // urdfdom names this error
+    const char* name = j->Attribute("name");
+    const std::string joint = name ? name : "?";
+    if (!parent_of.emplace(c, p).second)
+      throw RobotModelError(Code::kMalformedUrdf, urdf_path + ": link '" + c +
+                                                      "' is the child of two joints ('" +
+                                                      joint_of[c] + "' and '" + joint + "')");
+    joint_of[c] = joint;
+  }
+  for (const auto& [link, parent] : parent_of) {
+    std::string l = parent;
+    for (std::size_t steps = 0; parent_of.count(l); ++steps) {
+      if (l == link || steps > parent_of.size())
+        throw RobotModelError(Code::kMalformedUrdf,
+                              urdf_path + ": the parents of link '" + link + "' form a cycle");
+      l = parent_of.at(l);
+    }
+  }
 }
 
 // The links from base_link to tip_link (both named in the YAML), base first.
@@ -403,6 +441,7 @@ RobotModel loadRobotModelFiles(const std::string& name, const std::string& urdf_
   m.urdf_xml = readFile(urdf_path, "robot.urdf");
   const Yaml y = parseYaml(yaml_path, readFile(yaml_path, "robot.yaml"));
   // urdfdom prints its parse errors to stderr through console_bridge; we report one line.
+  checkJointTree(urdf_path, m.urdf_xml);
   const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(m.urdf_xml);
   if (!urdf)
     throw RobotModelError(Code::kMalformedUrdf,

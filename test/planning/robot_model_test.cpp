@@ -140,8 +140,10 @@ TEST(RobotModel, BadYamlIsNamed) {
   EXPECT_NE(msg.find("perpendicular"), std::string::npos) << msg;
 }
 
-// Parent cycles and links with two parent joints (urdfdom accepts both; the fuzz harness found
-// the first): a named error, not an endless walk or recursion.
+// Parent cycles and links with two parent joints: urdfdom accepts some (then our walk looped
+// or recursed without end) and leaks the reference cycle they make in every case (both found by
+// the fuzz harness); now a named error before urdfdom sees the file (under make test-sanitize,
+// LeakSanitizer checks this test).
 TEST(RobotModel, ParentCyclesAndTwoParentsAreMalformed) {
   const std::string dir = copyRobot("pr2", "cycle");
   auto joint = [](const std::string& name, const std::string& parent, const std::string& child) {
@@ -161,19 +163,23 @@ TEST(RobotModel, ParentCyclesAndTwoParentsAreMalformed) {
   };
   const Case cases[] = {
       {"cycle above the tip",
-       urdf(base + ab + tip, joint("j1", "torso_lift_link", "a") + joint("j2", "a", "b") +
-                                 joint("j3", "b", "a") + joint("j4", "b", "l_wrist_roll_link")),
-       "cycle/robot.urdf"},  // refused by urdfdom or by the bounded walk
+       urdf(base + ab + tip,
+            joint("j2", "a", "b") + joint("j3", "b", "a") + joint("j4", "b", "l_wrist_roll_link")),
+       "form a cycle"},
       {"cycle beside the arm",
        urdf(base + ab + tip, joint("j1", "torso_lift_link", "l_wrist_roll_link") +
-                                 joint("j2", "torso_lift_link", "a") + joint("j3", "a", "b") +
-                                 joint("j4", "b", "a")),
-       "reached twice"},
+                                 joint("j3", "a", "b") + joint("j4", "b", "a")),
+       "the parents of link 'a' form a cycle"},
       {"two parents",
        urdf(base + "<link name=\"a\"/>" + tip, joint("j1", "torso_lift_link", "l_wrist_roll_link") +
                                                    joint("j2", "torso_lift_link", "a") +
                                                    joint("j3", "l_wrist_roll_link", "a")),
-       "link 'a' is reached twice"},
+       "link 'a' is the child of two joints ('j2' and 'j3')"},
+      {"its own parent",
+       urdf(base + "<link name=\"a\"/>" + tip,
+            joint("j1", "torso_lift_link", "l_wrist_roll_link") + joint("j2", "a", "a")),
+       "the parents of link 'a' form a cycle"},
+      {"not XML", "<robot name=\"x\"><link name=\"a\"></robot", "not well-formed XML"},
   };
   for (const Case& c : cases) {
     writeFile(dir + "/cycle", "robot.urdf", c.urdf);

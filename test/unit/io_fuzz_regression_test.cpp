@@ -274,17 +274,20 @@ TEST(IoFuzzRegression, SupportVectorIndexPastTheFeaturesIsRefused) {
   }
 }
 
-TEST(IoFuzzRegression, HugeNumbersInTheModelHeaderAreRefusedWithoutUndefinedBehaviour) {
+TEST(IoFuzzRegression, HugeNumbersAndRepeatedKeysInTheModelHeaderAreRefused) {
   // Found by the model harness (UBSan): "nr_class 2.7e77" was cast to int. Under
   // make test-sanitize a cast of an out-of-range double aborts this test.
   struct Case {
     std::string header, sv, expect;
   };
   const std::string sv_ok = "1 1:0.5 2:-0.25\n-1 1:-0.5 2:0.75\n";
-  for (const Case& c : {Case{"nr_class 2.7e77\ntotal_sv 2\n", sv_ok, "nr_class must be 2"},
-                        Case{"nr_class 2\ntotal_sv 1e300\n", sv_ok, "bad total_sv"},
-                        Case{"nr_class 2\ntotal_sv 2\n", "1 1e300:0.5\n-1 1:-0.5 2:0.75\n",
-                             "'1e300' out of range"}}) {
+  for (const Case& c :
+       {Case{"nr_class 2.7e77\ntotal_sv 2\n", sv_ok, "nr_class must be 2"},
+        Case{"nr_class 2\ntotal_sv 1e300\n", sv_ok, "bad total_sv"},
+        Case{"nr_class 2\ntotal_sv 2\n", "1 1e300:0.5\n-1 1:-0.5 2:0.75\n", "'1e300' out of range"},
+        // Found by the model harness (LeakSanitizer): libsvm leaked the
+        // first 'rho' array.
+        Case{"nr_class 2\ntotal_sv 2\nrho 0.5\n", sv_ok, "'rho' appears twice in the header"}}) {
     const std::string d = dir() + "/model_huge_numbers";
     std::filesystem::create_directories(d);
     test::writeFile(d, "features.txt",
