@@ -9,6 +9,7 @@ haf_add_ros_free_library(haf_grasp_core
   src/core/window_grid.cpp
   src/core/grasp_detector.cpp
   src/io/cloud_io.cpp
+  src/io/cloud_fusion.cpp
   src/io/rgb_image.cpp
   src/io/grasp_output.cpp
 )
@@ -35,7 +36,7 @@ target_compile_definitions(haf_detect PRIVATE
 
 if(CATKIN_ENABLE_TESTING)
   foreach(t height_grid_test window_grid_test features_test classifier_test weighting_test grasp_detector_test
-            cloud_io_test haf_detect_cli_test png_panels_test io_fuzz_regression_test)
+            cloud_io_test cloud_fusion_test haf_detect_cli_test png_panels_test io_fuzz_regression_test)
     catkin_add_gtest(${t} test/unit/${t}.cpp)
     target_link_libraries(${t} haf_grasp_core gtest_main)
     target_compile_definitions(${t} PRIVATE HAF_SHARED_DIR="${HAF_SHARED_DIR}"
