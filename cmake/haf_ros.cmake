@@ -46,6 +46,18 @@ if(CATKIN_ENABLE_TESTING)
     HAF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" HAF_DETECT_BIN="$<TARGET_FILE:haf_detect>" GRASP_CLIENT_BIN="$<TARGET_FILE:grasp_client>")
   add_dependencies(grasp_server_rostest haf_detect grasp_server grasp_client)
   add_rostest(test/ros/grasp_server_memory.test DEPENDENCIES grasp_server_rostest)
+  # Several views (additional_clouds) and object_model: views rendered by the simulator.
+  if(TARGET haf_grasp_sim)
+    add_rostest_gtest(multi_view_rostest test/ros/multi_view.test test/ros/multi_view_test.cpp
+      test/ros/object_model_test.cpp)
+    target_link_libraries(multi_view_rostest haf_grasp_ros haf_grasp_sim gtest)
+    target_compile_definitions(multi_view_rostest PRIVATE
+      HAF_DEVEL_PYTHON_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_PYTHON_DESTINATION}"
+      HAF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" HAF_DETECT_BIN="$<TARGET_FILE:haf_detect>"
+      GRASP_CLIENT_BIN="$<TARGET_FILE:grasp_client>")
+    add_dependencies(multi_view_rostest haf_detect grasp_server grasp_client)
+    add_rostest(test/ros/object_model.test DEPENDENCIES multi_view_rostest)
+  endif()
   catkin_add_gtest(cloud_conversion_fuzz_regression_test test/unit/cloud_conversion_fuzz_regression_test.cpp)
   target_link_libraries(cloud_conversion_fuzz_regression_test haf_grasp_ros gtest_main)
 endif()

@@ -6,6 +6,10 @@ grasp_server and prints the grasps.
 
   rosrun haf_grasp grasp_client.py --pcd scene.pcd --frame base_link
   rosrun haf_grasp grasp_client.py --topic /camera/depth/points --grasp-frame base_link
+  rosrun haf_grasp grasp_client.py --topic /cam1/depth/points --additional-topic /cam2/depth/points
+
+Further views (--additional-pcd with --additional-frame, --additional-topic; repeatable) go into
+the goal's additional_clouds: the server transforms each into the grasp frame and fuses them.
 """
 import argparse
 import struct
@@ -83,20 +87,31 @@ def main():
     ap.add_argument('--profile', default='', choices=['', 'top', 'full'], help="empty: server's ~profile")
     ap.add_argument('--max-grasps', type=int, default=0, help="0: server's ~max_grasps")
     ap.add_argument('--max-time', type=float, default=0.0, help="[s]; 0: server's ~max_time")
+    ap.add_argument('--additional-pcd', action='append', default=[], metavar='PCD',
+                    help='a further view (repeatable)')
+    ap.add_argument('--additional-frame', action='append', default=[], metavar='FRAME',
+                    help='frame of the n-th --additional-pcd (default: --frame)')
+    ap.add_argument('--additional-topic', action='append', default=[], metavar='TOPIC',
+                    help='a further view: one message of this topic (repeatable)')
     args = ap.parse_args(rospy.myargv()[1:])
+    if len(args.additional_frame) > len(args.additional_pcd):
+        ap.error('more --additional-frame than --additional-pcd')
 
     rospy.init_node('grasp_client_py', anonymous=True)
     if args.pcd:
         cloud = to_cloud(read_pcd_xyz(args.pcd), args.frame)
     else:
         cloud = rospy.wait_for_message(args.topic, PointCloud2, timeout=10.0)
+    frames = args.additional_frame + [args.frame] * (len(args.additional_pcd) - len(args.additional_frame))
+    additional = [to_cloud(read_pcd_xyz(p), f) for p, f in zip(args.additional_pcd, frames)]
+    additional += [rospy.wait_for_message(t, PointCloud2, timeout=10.0) for t in args.additional_topic]
 
     client = actionlib.SimpleActionClient('calc_grasps', CalcGraspsAction)
     if not client.wait_for_server(rospy.Duration(10.0)):
         sys.exit('no calc_grasps action server')
     goal = CalcGraspsGoal(cloud=cloud, grasp_frame=args.grasp_frame, fit_table=args.fit_table,
                           profile=args.profile, max_grasps=args.max_grasps,
-                          max_time=rospy.Duration(args.max_time))
+                          max_time=rospy.Duration(args.max_time), additional_clouds=additional)
     client.send_goal(goal)
     if not client.wait_for_result(rospy.Duration(args.max_time + 60.0 if args.max_time > 0 else 600.0)):
         client.cancel_goal()

@@ -1,4 +1,5 @@
-// grasp_client: one cloud (PCD, bag or topic) to calc_grasps, result as JSON (see doc/ros.md).
+// grasp_client: one cloud (PCD, bag or topic), plus optional further views, to calc_grasps;
+// result as JSON (see doc/ros.md).
 #include "haf_grasp/ros/grasp_client.hpp"
 
 int main(int argc, char** argv) {

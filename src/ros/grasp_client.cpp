@@ -12,8 +12,37 @@
 
 #include <iostream>
 #include <stdexcept>
+#include <utility>
 
 namespace haf_grasp {
+
+namespace {
+
+/// A list parameter: a YAML list (launch file, rosparam), or one string of names separated by
+/// commas or spaces, optionally in brackets (roscpp stores `_name:=[a, b]` from the command
+/// line as that string).
+std::vector<std::string> stringList(const ros::NodeHandle& pnh, const std::string& name) {
+  std::vector<std::string> list;
+  if (pnh.getParam(name, list)) return list;
+  std::string text;
+  if (!pnh.getParam(name, text)) {
+    if (pnh.hasParam(name))
+      throw std::runtime_error("~" + name + " must be a list of strings or one string");
+    return list;
+  }
+  std::string item;
+  for (char c : text + ",") {
+    if (c == ',' || c == ' ' || c == '[' || c == ']' || c == '\'' || c == '"') {
+      if (!item.empty()) list.push_back(item);
+      item.clear();
+    } else {
+      item += c;
+    }
+  }
+  return list;
+}
+
+}  // namespace
 
 GraspClient::GraspClient(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
   pnh_.getParam("pcd", pcd_);
@@ -33,6 +62,9 @@ GraspClient::GraspClient(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   pnh_.getParam("keep_alive", keep_alive_);
   use_search_center_ = pnh_.getParam("search_center", search_center_);
   pnh_.getParam("search_size", search_size_);
+  additional_cloud_topics_ = stringList(pnh_, "additional_cloud_topics");
+  additional_pcds_ = stringList(pnh_, "additional_pcds");
+  additional_frame_ids_ = stringList(pnh_, "additional_frame_ids");
   const int sources = !pcd_.empty() + !bag_.empty() + !topic_.empty();
   if (sources != 1)
     throw std::runtime_error("give exactly one of ~pcd, ~bag, ~topic (e.g. _pcd:=scene.pcd)");
@@ -41,6 +73,8 @@ GraspClient::GraspClient(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh
   if (!search_size_.empty() && search_size_.size() != 2)
     throw std::runtime_error("~search_size must be [sx, sy]");
   if (max_grasps_ < 0) throw std::runtime_error("~max_grasps must be >= 0");
+  if (additional_frame_ids_.size() > additional_pcds_.size())
+    throw std::runtime_error("~additional_frame_ids has more entries than ~additional_pcds");
 }
 
 sensor_msgs::PointCloud2 GraspClient::cloudFromBag(const std::string& path,
@@ -63,25 +97,43 @@ sensor_msgs::PointCloud2 GraspClient::cloudFromBag(const std::string& path,
                            (topic.empty() ? std::string() : " on " + topic));
 }
 
-sensor_msgs::PointCloud2 GraspClient::loadCloud() {
-  if (!pcd_.empty()) {
-    std_msgs::Header h;
-    h.frame_id = frame_id_;
-    h.stamp = ros::Time(0);  // latest transform
-    return ros_conversions::cloudToMessage(haf_grasp::loadCloud(pcd_), h);
-  }
-  if (!bag_.empty()) return cloudFromBag(bag_, bag_topic_, bag_index_);
-  auto msg =
-      ros::topic::waitForMessage<sensor_msgs::PointCloud2>(topic_, nh_, ros::Duration(wait_));
+sensor_msgs::PointCloud2 GraspClient::pcdMessage(const std::string& path,
+                                                 const std::string& frame) const {
+  std_msgs::Header h;
+  h.frame_id = frame;
+  h.stamp = ros::Time(0);  // latest transform
+  return ros_conversions::cloudToMessage(haf_grasp::loadCloud(path), h);
+}
+
+sensor_msgs::PointCloud2 GraspClient::topicMessage(const std::string& topic) {
+  auto msg = ros::topic::waitForMessage<sensor_msgs::PointCloud2>(topic, nh_, ros::Duration(wait_));
   if (!msg)
-    throw std::runtime_error("no cloud on " + nh_.resolveName(topic_) + " within " +
+    throw std::runtime_error("no cloud on " + nh_.resolveName(topic) + " within " +
                              std::to_string(wait_) + " s");
   return *msg;
 }
 
-CalcGraspsGoal GraspClient::makeGoal(const sensor_msgs::PointCloud2& cloud) const {
+sensor_msgs::PointCloud2 GraspClient::loadCloud() {
+  if (!pcd_.empty()) return pcdMessage(pcd_, frame_id_);
+  if (!bag_.empty()) return cloudFromBag(bag_, bag_topic_, bag_index_);
+  return topicMessage(topic_);
+}
+
+std::vector<sensor_msgs::PointCloud2> GraspClient::loadAdditionalClouds() {
+  std::vector<sensor_msgs::PointCloud2> clouds;
+  for (std::size_t i = 0; i < additional_pcds_.size(); ++i)
+    clouds.push_back(pcdMessage(additional_pcds_[i], i < additional_frame_ids_.size()
+                                                         ? additional_frame_ids_[i]
+                                                         : frame_id_));
+  for (const std::string& topic : additional_cloud_topics_) clouds.push_back(topicMessage(topic));
+  return clouds;
+}
+
+CalcGraspsGoal GraspClient::makeGoal(const sensor_msgs::PointCloud2& cloud,
+                                     std::vector<sensor_msgs::PointCloud2> additional) const {
   CalcGraspsGoal g;
   g.cloud = cloud;
+  g.additional_clouds = std::move(additional);
   g.grasp_frame = grasp_frame_;
   g.fit_table = fit_table_;
   g.profile = profile_;
@@ -103,8 +155,10 @@ CalcGraspsGoal GraspClient::makeGoal(const sensor_msgs::PointCloud2& cloud) cons
 
 int GraspClient::run() {
   sensor_msgs::PointCloud2 cloud;
+  std::vector<sensor_msgs::PointCloud2> additional;
   try {
     cloud = loadCloud();
+    additional = loadAdditionalClouds();
   } catch (const std::exception& e) {
     std::cerr << "grasp_client: " << e.what() << "\n";
     return 1;
@@ -117,7 +171,7 @@ int GraspClient::run() {
               << server_wait_ << " s\n";
     return 1;
   }
-  client.sendGoal(makeGoal(cloud));
+  client.sendGoal(makeGoal(cloud, std::move(additional)));
   // Generous guard: the server honours max_time itself; this only catches a dead server.
   if (!client.waitForResult(ros::Duration(max_time_ + 60.0))) {
     client.cancelGoal();

@@ -1,5 +1,6 @@
 #include "haf_grasp/ros/grasp_server.hpp"
 
+#include "haf_grasp/io/cloud_fusion.hpp"
 #include "haf_grasp/io/cloud_io.hpp"
 #include "haf_grasp/ros/conversions.hpp"
 #include "haf_grasp/ros/markers.hpp"
@@ -133,6 +134,24 @@ DetectorParameters detectorParameters(const CalcGraspsGoal& goal, const ServerPa
   return p;
 }
 
+/// One input cloud of a goal; `what` names it in the abort message ("" for goal.cloud, whose
+/// messages stay as they were before the other inputs existed).
+pcl::PointCloud<pcl::PointXYZ> readGoalCloud(const sensor_msgs::PointCloud2& msg,
+                                             const std::string& what) {
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  try {
+    cloud = ros_conversions::cloudFromMessage(msg);
+  } catch (const ros_conversions::CloudMessageError& e) {
+    throw Abort(CalcGraspsResult::BAD_INPUT, what.empty() ? e.what() : what + ": " + e.what());
+  }
+  return cloud;
+}
+
+bool hasObjectModel(const CalcGraspsGoal& goal) {
+  return !goal.object_model.data.empty() ||
+         static_cast<std::uint64_t>(goal.object_model.width) * goal.object_model.height > 0;
+}
+
 }  // namespace
 
 struct GraspServer::Outcome {
@@ -208,6 +227,68 @@ GraspServer::~GraspServer() {
 
 void GraspServer::preemptRequested() { cancel_ = true; }
 
+Eigen::Isometry3d GraspServer::toFrame(pcl::PointCloud<pcl::PointXYZ>& cloud,
+                                       const std_msgs::Header& header, const std::string& frame,
+                                       double tf_timeout, const std::string& what) {
+  if (header.frame_id.empty())
+    throw Abort(CalcGraspsResult::BAD_INPUT, what + " has no header.frame_id");
+  if (header.frame_id == frame) return Eigen::Isometry3d::Identity();
+  geometry_msgs::TransformStamped t;
+  try {
+    t = tf_buffer_.lookupTransform(frame, header.frame_id, header.stamp, ros::Duration(tf_timeout));
+  } catch (const tf2::TransformException& e) {
+    std::ostringstream s;
+    s << "no transform from " << what << " frame '" << header.frame_id << "' to grasp frame '"
+      << frame << "' within " << tf_timeout << " s: " << e.what();
+    throw Abort(CalcGraspsResult::TF_ERROR, s.str());
+  }
+  const Eigen::Isometry3d frame_from_in = tf2::transformToEigen(t);
+  ros_conversions::transformCloud(cloud, frame_from_in);
+  return frame_from_in;
+}
+
+pcl::PointCloud<pcl::PointXYZ> GraspServer::sceneCloud(const CalcGraspsGoal& goal,
+                                                       const std::string& frame, double tf_timeout,
+                                                       Eigen::Isometry3d* frame_from_cloud,
+                                                       std::size_t* views) {
+  pcl::PointCloud<pcl::PointXYZ> cloud = readGoalCloud(goal.cloud, "");
+  if (cloud.empty()) throw Abort(CalcGraspsResult::BAD_INPUT, "the cloud is empty (no points)");
+  if (frame.empty()) throw Abort(CalcGraspsResult::BAD_INPUT, "the cloud has no header.frame_id");
+  *frame_from_cloud = toFrame(cloud, goal.cloud.header, frame, tf_timeout, "cloud");
+  *views = 1;
+  if (goal.additional_clouds.empty() && !hasObjectModel(goal)) return cloud;  // one view
+
+  // Every other input in the grasp frame, then one fused cloud: cloud, additional_clouds in
+  // order, object_model (paper section 8.7: the recognised object's complete cloud at its pose).
+  std::vector<pcl::PointCloud<pcl::PointXYZ>> others;
+  std::vector<std::string> names{"cloud"};
+  for (std::size_t i = 0; i < goal.additional_clouds.size(); ++i) {
+    const sensor_msgs::PointCloud2& msg = goal.additional_clouds[i];
+    names.push_back("additional_clouds[" + std::to_string(i) + "]");
+    others.push_back(readGoalCloud(msg, names.back()));
+    if (others.back().empty())
+      throw Abort(CalcGraspsResult::BAD_INPUT, names.back() + " is empty (no points)");
+    toFrame(others.back(), msg.header, frame, tf_timeout, names.back());
+  }
+  if (hasObjectModel(goal)) {
+    names.push_back("object_model");
+    others.push_back(readGoalCloud(goal.object_model, names.back()));
+    toFrame(others.back(), goal.object_model.header, frame, tf_timeout, names.back());
+  }
+  std::vector<const pcl::PointCloud<pcl::PointXYZ>*> inputs{&cloud};
+  for (const auto& c : others) inputs.push_back(&c);
+  CloudFusionResult fused = fuseClouds(inputs);
+  if (fused.status == CloudFusionStatus::kTooManyPoints) {
+    std::ostringstream s;
+    s << "too many points: cloud through " << names[fused.first_over_limit] << " hold "
+      << fused.points << " points, more than the limit of " << kMaxCloudPoints
+      << " for all clouds of a goal together";
+    throw Abort(CalcGraspsResult::BAD_INPUT, s.str());
+  }
+  *views = inputs.size();
+  return std::move(fused.cloud);
+}
+
 GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
                                             const std::atomic<bool>* cancel,
                                             const ProgressCallback& progress) {
@@ -222,51 +303,15 @@ GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
   CalcGraspsResult& r = out.result;
   try {
     const DetectorParameters dp = detectorParameters(goal, sp);
-    pcl::PointCloud<pcl::PointXYZ> cloud;
-    try {
-      cloud = ros_conversions::cloudFromMessage(goal.cloud);
-    } catch (const ros_conversions::CloudMessageError& e) {
-      throw Abort(CalcGraspsResult::BAD_INPUT, e.what());
-    }
-    if (cloud.empty()) throw Abort(CalcGraspsResult::BAD_INPUT, "the cloud is empty (no points)");
-    const std::string& cloud_frame = goal.cloud.header.frame_id;
     out.header.stamp = goal.cloud.header.stamp;
     out.header.frame_id = goal.fit_table
-                              ? cloud_frame
+                              ? goal.cloud.header.frame_id
                               : (goal.grasp_frame.empty() ? sp.base_frame : goal.grasp_frame);
-    if (out.header.frame_id.empty())
-      throw Abort(CalcGraspsResult::BAD_INPUT, "the cloud has no header.frame_id");
-
-    auto toResultFrame = [&](pcl::PointCloud<pcl::PointXYZ>& c, const std_msgs::Header& h,
-                             const std::string& what) -> Eigen::Isometry3d {
-      if (h.frame_id.empty())
-        throw Abort(CalcGraspsResult::BAD_INPUT, what + " has no header.frame_id");
-      if (h.frame_id == out.header.frame_id) return Eigen::Isometry3d::Identity();
-      geometry_msgs::TransformStamped t;
-      try {
-        t = tf_buffer_.lookupTransform(out.header.frame_id, h.frame_id, h.stamp,
-                                       ros::Duration(sp.tf_timeout));
-      } catch (const tf2::TransformException& e) {
-        std::ostringstream s;
-        s << "no transform from " << what << " frame '" << h.frame_id << "' to grasp frame '"
-          << out.header.frame_id << "' within " << sp.tf_timeout << " s: " << e.what();
-        throw Abort(CalcGraspsResult::TF_ERROR, s.str());
-      }
-      const Eigen::Isometry3d out_from_in = tf2::transformToEigen(t);
-      ros_conversions::transformCloud(c, out_from_in);
-      return out_from_in;
-    };
-    const Eigen::Isometry3d out_from_cloud = toResultFrame(cloud, goal.cloud.header, "cloud");
-    if (!goal.object_model.data.empty() || goal.object_model.width * goal.object_model.height > 0) {
-      pcl::PointCloud<pcl::PointXYZ> object;
-      try {
-        object = ros_conversions::cloudFromMessage(goal.object_model);
-      } catch (const ros_conversions::CloudMessageError& e) {
-        throw Abort(CalcGraspsResult::BAD_INPUT, std::string("object_model: ") + e.what());
-      }
-      toResultFrame(object, goal.object_model.header, "object_model");
-      cloud += object;  // unorganised from here on
-    }
+    Eigen::Isometry3d out_from_cloud;
+    std::size_t views = 1;
+    pcl::PointCloud<pcl::PointXYZ> cloud =
+        sceneCloud(goal, out.header.frame_id, sp.tf_timeout, &out_from_cloud, &views);
+    const std::string& cloud_frame = goal.cloud.header.frame_id;
 
     auto detector = std::make_shared<GraspDetector>(model->features, model->classifier, dp);
     const auto start = std::chrono::steady_clock::now();
@@ -318,7 +363,9 @@ GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
         break;
     }
     s << " (" << r.hypotheses_done << "/" << r.hypotheses_total << " hypotheses, "
-      << r.detection_time << " s, frame " << out.header.frame_id << ")";
+      << r.detection_time << " s, frame " << out.header.frame_id;
+    if (views > 1) s << ", " << views << " clouds fused: " << out.cloud.size() << " points";
+    s << ")";
     r.message = s.str();
   } catch (const Abort& e) {
     r.status = e.status;

@@ -8,6 +8,7 @@
 #include <sensor_msgs/PointCloud2.h>
 
 #include <string>
+#include <vector>
 
 namespace haf_grasp {
 
@@ -18,6 +19,11 @@ namespace haf_grasp {
 ///   ~profile, ~max_grasps, ~max_time [s] (default 10), ~quality_threshold, ~search_center
 ///   ([x, y, z] m, sets use_search_center), ~search_size ([sx, sy] m), ~server_wait [s] (10),
 ///   ~keep_alive (false: exit after the result; true: keep running, e.g. for rviz).
+/// Further views, sent as the goal's additional_clouds (fused with the cloud by the server):
+///   ~additional_cloud_topics (list of topics, one message each, each waited for up to ~wait
+///   [s]) and ~additional_pcds (list of paths) with ~additional_frame_ids (one frame per PCD;
+///   missing = ~frame_id); the PCDs come first, then the topics. Each list may also be one
+///   string of names separated by commas or spaces (as `_additional_pcds:=a.pcd,b.pcd`).
 /// The cloud sent is also published, latched, on ~cloud (for rviz).
 class GraspClient {
  public:
@@ -30,7 +36,8 @@ class GraspClient {
   int run();
 
   /// The goal that run() sends (exposed for tests).
-  CalcGraspsGoal makeGoal(const sensor_msgs::PointCloud2& cloud) const;
+  CalcGraspsGoal makeGoal(const sensor_msgs::PointCloud2& cloud,
+                          std::vector<sensor_msgs::PointCloud2> additional = {}) const;
 
   /// First PointCloud2 on `topic` ("" = any) at position `index` in a bag.
   /// @throw std::runtime_error if the bag cannot be read or has no such message.
@@ -39,6 +46,10 @@ class GraspClient {
 
  private:
   sensor_msgs::PointCloud2 loadCloud();
+  /// @throw std::runtime_error naming the PCD or topic that could not be read.
+  std::vector<sensor_msgs::PointCloud2> loadAdditionalClouds();
+  sensor_msgs::PointCloud2 pcdMessage(const std::string& path, const std::string& frame) const;
+  sensor_msgs::PointCloud2 topicMessage(const std::string& topic);
 
   ros::NodeHandle nh_, pnh_;
   std::string pcd_, bag_, bag_topic_, topic_, frame_id_ = "base_link", grasp_frame_, profile_;
@@ -47,6 +58,7 @@ class GraspClient {
   ros::Publisher cloud_pub_;
   double wait_ = 10.0, max_time_ = 10.0, quality_threshold_ = 0.0, server_wait_ = 10.0;
   std::vector<double> search_center_, search_size_;
+  std::vector<std::string> additional_cloud_topics_, additional_pcds_, additional_frame_ids_;
 };
 
 }  // namespace haf_grasp

@@ -12,15 +12,20 @@
 #include <actionlib/server/simple_action_server.h>
 #include <dynamic_reconfigure/server.h>
 #include <haf_grasp/GraspServerConfig.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
+#include <std_msgs/Header.h>
 #include <std_msgs/String.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
+#include <Eigen/Geometry>
 
 #include <atomic>
+#include <cstddef>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -32,6 +37,9 @@ namespace haf_grasp {
 /// Goal policy: one goal runs at a time (actionlib::SimpleActionServer). A new goal preempts the
 /// running one: the running goal ends PREEMPTED (status PREEMPTED, best grasps so far) within one
 /// hypothesis (a few ms), then the new goal starts. A cancel does the same.
+/// Several views: goal.additional_clouds (e.g. a second camera) and goal.object_model are each
+/// transformed by tf into the grasp frame and fused with goal.cloud before the height grid; a
+/// goal without them is served exactly as before they existed.
 /// Every goal ends: SUCCEEDED (OK, NO_GRASP, TIMEOUT, THRESHOLD_REACHED), PREEMPTED, or ABORTED
 /// with a status and a message saying why (bad cloud, tf timeout, bad field, no table...).
 ///
@@ -67,6 +75,17 @@ class GraspServer {
   static std::shared_ptr<const Model> loadModel(const std::string& dir, bool use_prefilter);
   Outcome calculate(const CalcGraspsGoal& goal, const std::atomic<bool>* cancel,
                     const ProgressCallback& progress = {});
+  /// Transforms `cloud` from `header`'s frame into `frame` by tf (`what` names the cloud in the
+  /// abort message). @return frame_T_header. @throw Abort (BAD_INPUT: no frame_id; TF_ERROR).
+  Eigen::Isometry3d toFrame(pcl::PointCloud<pcl::PointXYZ>& cloud, const std_msgs::Header& header,
+                            const std::string& frame, double tf_timeout, const std::string& what);
+  /// The detector's input in `frame`: goal.cloud alone (untouched, as before additional_clouds
+  /// existed) or, with additional_clouds / object_model, every input read, transformed and
+  /// fused (fuseClouds: at most kMaxCloudPoints points together). Sets frame_T_cloud and the
+  /// number of clouds fused. @throw Abort naming the input ("additional_clouds[1]").
+  pcl::PointCloud<pcl::PointXYZ> sceneCloud(const CalcGraspsGoal& goal, const std::string& frame,
+                                            double tf_timeout, Eigen::Isometry3d* frame_from_cloud,
+                                            std::size_t* views);
   CalcGraspsGoal defaultGoal(const ServerParameters& p) const;
   void execute(const CalcGraspsGoalConstPtr& goal);
   void preemptRequested();
