@@ -1,5 +1,5 @@
-// Safe PCD reading: the header is checked before PCL parses the file, because PCL's reader
-// crashes on garbage and blocks on a directory.
+// Safe PCD reading with the package's own reader (src/io/pcd_reader.cpp): PCL's reader
+// crashed on fuzzed files and blocks on a directory.
 #pragma once
 
 #include <pcl/point_cloud.h>
