@@ -18,6 +18,8 @@ haf_add_ros_free_library(haf_grasp_sim
   src/sim/benchmark.cpp
   src/sim/oracle.cpp
   src/sim/haf_method.cpp
+  src/sim/world.cpp
+  src/sim/world_task.cpp
 )
 target_include_directories(haf_grasp_sim SYSTEM PUBLIC ${YAML_CPP_INCLUDE_DIR})
 target_link_libraries(haf_grasp_sim PUBLIC haf_grasp_core Eigen3::Eigen nlohmann_json::nlohmann_json
@@ -43,7 +45,7 @@ install(TARGETS haf_grasp_sim haf_grasp_training_sim haf_sim haf_train
 install(DIRECTORY config/grippers DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/config)
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t sim_scene_test sim_sensor_test sim_judge_test sim_bench_test sim_oracle_test sim_fuzz_regression_test)
+  foreach(t sim_scene_test sim_sensor_test sim_judge_test sim_bench_test sim_oracle_test sim_fuzz_regression_test sim_world_test)
     catkin_add_gtest(${t} test/unit/${t}.cpp)
     target_link_libraries(${t} haf_grasp_sim)
     target_compile_definitions(${t} PRIVATE HAF_SHARED_DIR="${HAF_SHARED_DIR}"

@@ -4,6 +4,7 @@
 
 #include "haf_grasp/io/rgb_image.hpp"
 #include "haf_grasp/sim/error.hpp"
+#include "haf_grasp/sim/world_task.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -45,6 +46,20 @@ std::string safeName(const std::string& s) {
   std::string out;
   for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
   return out.substr(0, 40);
+}
+
+/// The benchmark's names of the task's stop reasons (results.json keeps its historic names).
+std::string benchmarkStopName(StopReason reason) {
+  switch (reason) {
+    case StopReason::kEmpty:
+      return "cleared";
+    case StopReason::kAttemptLimit:
+      return "max_attempts";
+    case StopReason::kFailureLimit:
+      return "consecutive_failures";
+    default:
+      return toString(reason);
+  }
 }
 
 /// A round's scene, generated once and shared by every method.
@@ -91,15 +106,13 @@ RoundRecord runRound(const RoundScene& start, const GraspMethod& method, const G
   view.height = sensor.intrinsics().height * params.views;
   view.search_half =
       params.scene.type == SceneType::kBasket ? params.scene.workspace_half + 0.01 : 0.3;
-  const int max_attempts = 2 * rec.objects_placed + params.extra_attempts;
-  int consecutive = 0;
+  TaskLimits limits;
+  limits.max_attempts = std::max(1, 2 * rec.objects_placed + params.extra_attempts);
+  limits.max_consecutive_failures = params.max_consecutive_failures;
+  TaskLoop loop(limits);  // the stop rules of the clear_table task
   for (int attempt = 0;; ++attempt) {
-    if (scene.objects.empty()) {
-      rec.stop_reason = "cleared";
-      break;
-    }
-    if (attempt >= max_attempts) {
-      rec.stop_reason = "max_attempts";
+    if (const auto stop = loop.beforeAttempt(static_cast<int>(scene.objects.size()), false)) {
+      rec.stop_reason = benchmarkStopName(*stop);
       break;
     }
     AttemptRecord a;
@@ -153,14 +166,12 @@ RoundRecord runRound(const RoundScene& start, const GraspMethod& method, const G
       break;
     }
     a.judge_ms = msSince(t);
-    const bool success = a.judged.outcome == GraspOutcome::kSuccess;
     rec.attempts.push_back(a);
     scene = std::move(after);  // held objects removed, the others settled where they were pushed
-    if (success) {
-      rec.objects_removed += static_cast<int>(a.judged.held_ids.size());
-      consecutive = 0;
-    } else if (++consecutive >= params.max_consecutive_failures) {
-      rec.stop_reason = "consecutive_failures";
+    const int held = static_cast<int>(a.judged.held_ids.size());
+    rec.objects_removed += held;
+    if (const auto stop = loop.afterAttempt(attemptOutcome(a.judged.outcome), held)) {
+      rec.stop_reason = benchmarkStopName(*stop);
       break;
     }
   }

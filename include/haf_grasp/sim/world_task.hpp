@@ -1,0 +1,73 @@
+// The stop rules of a clutter-removal task (IJRR 2015 sections 8.2, 8.3): attempt after attempt
+// until the table is empty, no grasp is found, too many failures in a row, the attempt limit,
+// or a preempt. ROS-free: the clear_table node and the benchmark's rounds both run their loop
+// through a TaskLoop, so their counts and stop reasons mean the same.
+#pragma once
+
+#include "haf_grasp/sim/grasp_judge.hpp"
+
+#include <optional>
+#include <string>
+
+namespace haf_grasp {
+namespace sim {
+
+/// Why a task ended (same numbers as haf_grasp/ClearTable's STOP_* result constants).
+enum class StopReason {
+  kEmpty = 0,         ///< nothing left on the table (in the basket)
+  kNoGrasp = 1,       ///< the detector found no grasp
+  kFailureLimit = 2,  ///< max_consecutive_failures failed attempts in a row
+  kAttemptLimit = 3,  ///< max_attempts attempts made
+  kPreempted = 4,     ///< cancelled between attempts
+  kError = 5,         ///< a stage failed in a way that is not a grasp failure (message says why)
+};
+const char* toString(StopReason reason);
+
+/// What one attempt ended with (same numbers as haf_grasp/ClearTable's OUTCOME_* constants).
+enum class AttemptOutcome {
+  kSuccess = 0,            ///< an object was lifted and is held
+  kNoGrasp = 1,            ///< the detector returned no grasp (ends the task)
+  kNoPlan = 2,             ///< no grasp could be reached (IK, path, approach)
+  kApproachCollision = 3,  ///< the hand hit something on the final approach
+  kEmpty = 4,              ///< the fingers closed on nothing
+  kSlipped = 5,            ///< something was between the fingers but lost in the lift
+  kExecutionError = 6,     ///< the driver refused or failed a trajectory
+};
+const char* toString(AttemptOutcome outcome);
+/// The task's outcome of a judged grasp (the judge's outcomes have the same names).
+AttemptOutcome attemptOutcome(GraspOutcome outcome);
+/// A failure for the consecutive-failure rule: every outcome but kSuccess and kNoGrasp.
+bool isFailure(AttemptOutcome outcome);
+
+struct TaskLimits {
+  int max_attempts = 10;             ///< attempts per task (> 0)
+  int max_consecutive_failures = 2;  ///< failures in a row that end the task (> 0; VGN/GIGA: 2)
+  /// "" if valid, else one line naming the bad field.
+  std::string check() const;
+};
+
+/// Counts and stop decisions of one task. Call beforeAttempt() before each attempt and
+/// afterAttempt() with its outcome; each returns the reason to stop now, if any.
+class TaskLoop {
+ public:
+  /// @throw SimError(kBadInput) if @p limits fails check().
+  explicit TaskLoop(TaskLimits limits);
+
+  /// @param objects_left objects on the table now (< 0: unknown, never "empty").
+  std::optional<StopReason> beforeAttempt(int objects_left, bool preempt_requested) const;
+  /// Counts the attempt; @p removed objects it took off the table.
+  std::optional<StopReason> afterAttempt(AttemptOutcome outcome, int removed);
+
+  int attempts() const { return attempts_; }
+  int successes() const { return successes_; }
+  int removed() const { return removed_; }
+  int consecutiveFailures() const { return consecutive_; }
+  const TaskLimits& limits() const { return limits_; }
+
+ private:
+  TaskLimits limits_;
+  int attempts_ = 0, successes_ = 0, removed_ = 0, consecutive_ = 0;
+};
+
+}  // namespace sim
+}  // namespace haf_grasp
