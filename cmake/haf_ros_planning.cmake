@@ -10,6 +10,7 @@ endif()
 haf_add_ros_free_library(haf_grasp_driver
   src/driver/sim_backend.cpp
   src/driver/driver.cpp
+  src/driver/world_backend.cpp
 )
 target_link_libraries(haf_grasp_driver PUBLIC haf_grasp_planning)
 
@@ -24,6 +25,7 @@ add_library(haf_grasp_ros_planning
   src/ros/approach_planner.cpp
   src/ros/robot_driver.cpp
   src/ros/pick_client.cpp
+  src/ros/pick_steps.cpp
 )
 target_include_directories(haf_grasp_ros_planning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
@@ -51,6 +53,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(driver_test test/driver/driver_test.cpp)
   target_link_libraries(driver_test haf_grasp_driver gtest_main)
   target_compile_definitions(driver_test PRIVATE HAF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  # World backend: the grasp handed to the world at the closing, the gripper reading after it.
+  catkin_add_gtest(world_backend_test test/driver/world_backend_test.cpp)
+  target_link_libraries(world_backend_test haf_grasp_driver gtest_main)
+  target_compile_definitions(world_backend_test PRIVATE HAF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
   find_package(rostest REQUIRED)
   find_package(roslaunch REQUIRED)

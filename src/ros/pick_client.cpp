@@ -3,6 +3,7 @@
 #include "haf_grasp/core/table_frame.hpp"
 #include "haf_grasp/io/cloud_io.hpp"
 #include "haf_grasp/ros/conversions.hpp"
+#include "haf_grasp/ros/pick_steps.hpp"
 
 #include <actionlib/client/simple_action_client.h>
 #include <haf_grasp/ExecuteTrajectoryAction.h>
@@ -182,35 +183,19 @@ PlanGraspResultConstPtr PickClient::planApproach(
 void PickClient::executePlan(actionlib::SimpleActionClient<ExecuteTrajectoryAction>& exec,
                              ros::ServiceClient& gripper, const PlanGraspResult& pr,
                              nlohmann::json* stages) {
-  auto t = Clock::now();
-  GripperCommand open;
-  open.request.width = pr.open_width;
-  if (!gripper.call(open) || !open.response.success)
-    throw StageFailed{
-        kExecuteFailed, "open_gripper",
-        open.response.message.empty() ? "service call failed" : open.response.message};
-  (*stages)["open_gripper"] = since(t);
-  ROS_INFO_STREAM("pick_client: open gripper: " << open.response.message);
+  const StepOutcome open = commandGripper(gripper, pr.open_width);
+  if (!open.ok) throw StageFailed{kExecuteFailed, "open_gripper", open.message};
+  (*stages)["open_gripper"] = open.seconds;
+  ROS_INFO_STREAM("pick_client: open gripper: " << open.message);
   const std::pair<const char*, const trajectory_msgs::JointTrajectory*> steps[] = {
       {"approach", &pr.approach},
       {"final_approach_and_close", &pr.final_approach},
       {"lift", &pr.lift}};
   for (const auto& [name, traj] : steps) {
-    t = Clock::now();
-    ExecuteTrajectoryGoal eg;
-    eg.trajectory = *traj;
-    exec.sendGoal(eg);
-    const double guard =
-        (traj->points.empty() ? 0.0 : traj->points.back().time_from_start.toSec()) + 30.0;
-    if (!exec.waitForResult(ros::Duration(guard))) {
-      exec.cancelGoal();
-      throw StageFailed{kExecuteFailed, name, "execute_trajectory did not finish"};
-    }
-    const auto er = exec.getResult();
-    (*stages)[name] = since(t);
-    if (exec.getState() != State::SUCCEEDED || !er || er->status != ExecuteTrajectoryResult::OK)
-      throw StageFailed{kExecuteFailed, name, er ? er->message : "no result"};
-    ROS_INFO_STREAM("pick_client: " << name << ": " << er->message);
+    const StepOutcome step = executeTrajectory(exec, *traj);
+    (*stages)[name] = step.seconds;
+    if (!step.ok) throw StageFailed{kExecuteFailed, name, step.message};
+    ROS_INFO_STREAM("pick_client: " << name << ": " << step.message);
   }
 }
 

@@ -1,10 +1,12 @@
 #include "haf_grasp/ros/robot_driver.hpp"
 
 #include "haf_grasp/driver/sim_backend.hpp"
+#include "haf_grasp/driver/world_backend.hpp"
 #include "haf_grasp/planning/robot_model.hpp"
 #include "haf_grasp/ros/trajectory_conversions.hpp"
 
 #include <geometry_msgs/TransformStamped.h>
+#include <haf_grasp/ExecuteGrasp.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -39,6 +41,34 @@ static_assert(static_cast<int>(driver::ExecuteStatus::kBackendError) ==
 
 uint8_t toStatus(driver::ExecuteStatus s) { return static_cast<uint8_t>(s); }
 
+/// The world backend's grasp executor: a call of sim_world's execute_grasp service.
+driver::GraspExecutor worldExecutor(ros::NodeHandle nh, const std::string& service,
+                                    const std::string& table_frame) {
+  return [nh, service, table_frame](const driver::GraspCommand& c) mutable {
+    ExecuteGrasp srv;
+    srv.request.tool_pose.header.frame_id = table_frame;
+    srv.request.tool_pose.pose = tf2::toMsg(c.tcp);
+    tf2::toMsg(c.approach, srv.request.approach);
+    tf2::toMsg(c.closing, srv.request.closing);
+    srv.request.tip_offset = c.tip_offset;
+    srv.request.opening = c.opening;
+    driver::GraspReport r;
+    if (!ros::service::call(nh.resolveName(service), srv)) {
+      r.error = "service " + nh.resolveName(service) + " failed or does not exist";
+      return r;
+    }
+    const auto& res = srv.response;
+    if (res.outcome == ExecuteGraspResponse::REFUSED) r.error = res.message;
+    r.collision = res.outcome == ExecuteGraspResponse::APPROACH_COLLISION;
+    r.collision_with = res.collision_with;
+    r.held = res.outcome == ExecuteGraspResponse::SUCCESS;
+    r.touched = r.held || res.outcome == ExecuteGraspResponse::SLIPPED || !res.touched_ids.empty();
+    r.width = res.final_opening;
+    ROS_INFO_STREAM("robot_driver: world: " << res.message);
+    return r;
+  };
+}
+
 }  // namespace
 
 RobotDriverParameters RobotDriverParameters::read(const ros::NodeHandle& pnh, ParamReader* reader) {
@@ -57,6 +87,12 @@ RobotDriverParameters RobotDriverParameters::read(const ros::NodeHandle& pnh, Pa
   r.get("initial_joints", p.initial_joints);
   r.get("initial_gripper_width", p.initial_gripper_width);
   r.get("interpolation", p.interpolation);
+  if (p.backend == "world") {
+    r.get("world_service", p.world_service);
+    r.get("time_scale", p.time_scale);
+    r.get("tip_offset", p.tip_offset);
+    if (!(p.time_scale > 0.0)) throw std::runtime_error("parameter time_scale must be > 0");
+  }
   if (p.robot.empty())
     throw std::runtime_error("parameter robot must not be empty (e.g. schunk_lwa, pr2, kuka_lwr)");
   if (p.interpolation != "linear" && p.interpolation != "cubic")
@@ -81,20 +117,27 @@ RobotDriver::RobotDriver(ros::NodeHandle nh, ros::NodeHandle pnh)
   planning::RobotModel model =
       planning::loadRobotModel(robotsDirOrDefault(params_.robots_dir), params_.robot);
   std::unique_ptr<driver::DriverBackend> backend;
-  if (params_.backend == "sim") {
-    driver::SimParameters sp;
-    sp.gripper_speed = params_.gripper_speed;
-    sp.initial_arm = params_.initial_joints;
-    sp.initial_gripper_width = params_.initial_gripper_width;
-    sp.interpolation = params_.interpolation == "cubic" ? driver::Interpolation::kCubic
-                                                        : driver::Interpolation::kLinear;
-    try {
+  driver::SimParameters sp;
+  sp.gripper_speed = params_.gripper_speed;
+  sp.initial_arm = params_.initial_joints;
+  sp.initial_gripper_width = params_.initial_gripper_width;
+  sp.interpolation = params_.interpolation == "cubic" ? driver::Interpolation::kCubic
+                                                      : driver::Interpolation::kLinear;
+  try {
+    if (params_.backend == "sim") {
       backend = std::make_unique<driver::SimBackend>(model, sp);
-    } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(std::string("sim backend: ") + e.what());
+    } else if (params_.backend == "world") {
+      driver::WorldBackendParameters wp;
+      wp.sim = sp;
+      wp.time_scale = params_.time_scale;
+      wp.tip_offset = params_.tip_offset;
+      backend = std::make_unique<driver::WorldBackend>(
+          model, worldExecutor(nh_, params_.world_service, params_.table_frame), wp);
+    } else {
+      throw std::runtime_error("unknown backend '" + params_.backend + "' (available: sim, world)");
     }
-  } else {
-    throw std::runtime_error("unknown backend '" + params_.backend + "' (available: sim)");
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(params_.backend + " backend: " + e.what());
   }
   driver::DriverParameters dp;
   dp.start_tolerance = params_.start_tolerance;

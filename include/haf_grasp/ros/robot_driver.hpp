@@ -30,6 +30,9 @@ namespace haf_grasp {
 /// ~start_tolerance [rad] (0.01), ~gripper_speed [m/s] (0.05, sim), ~gripper_timeout [s] (10),
 /// ~initial_joints (arm joints, [] = home), ~initial_gripper_width [m] (< 0 = open),
 /// ~interpolation ("linear": the planner's joint-space segments; "cubic": Hermite, sim).
+/// Backend "world" (driver::WorldBackend: the sim arm whose gripper acts in the sim_world node):
+/// ~world_service ("sim_world/execute_grasp"), ~time_scale (1: trajectories and gripper run this
+/// many times faster than real time), ~tip_offset [m] (< 0: from the URDF's finger links).
 struct RobotDriverParameters {
   std::string robot = "schunk_lwa", robots_dir, backend = "sim", table_frame = "table";
   double rate = 100.0;
@@ -38,6 +41,8 @@ struct RobotDriverParameters {
   std::vector<double> initial_joints;
   double initial_gripper_width = -1.0;
   std::string interpolation = "linear";
+  std::string world_service = "sim_world/execute_grasp";
+  double time_scale = 1.0, tip_offset = -1.0;
 
   /// Parameters not set keep the defaults above and are listed in `reader->defaulted()`.
   /// @throw std::runtime_error naming the parameter if it has the wrong type or is invalid.
