@@ -12,10 +12,9 @@
   <arg name="cameras" default="1" doc="sim_world cameras (1 or 2)"/>
   <arg name="mode" default="table" doc="task mode: table or basket"/>
   <arg name="time_scale" default="1.0" doc="trajectories run this many times faster than real time"/>
-  <!-- The judge's hand for each robot: the PR2 gripper file, the prosthesis-sized hand (10 cm
-       opening) for the Schunk SensorHand and the KUKA's Michelangelo hand. -->
-  <arg name="gripper" default="$(eval {'pr2': 'pr2', 'schunk_lwa': 'hand_prosthesis', 'kuka_lwr': 'hand_prosthesis'}.get(robot, 'generic_8cm'))"
-       doc="the judge's gripper (config/grippers)"/>
+  <!-- The judge's hand: the robot's URDF hand (config/grippers/ROBOT_urdf.yaml: the planner's
+       collision boxes), so that physics executes the hand the planner placed. -->
+  <arg name="gripper" default="$(arg robot)_urdf" doc="the judge's gripper (config/grippers)"/>
   <arg name="run" default="true" doc="send one clear_table goal and print the result"/>
   <arg name="rviz" default="false" doc="start rviz (config/clear_table.rviz)"/>
   <arg name="plan_time" default="10.0" doc="[s] planning budget per attempt"/>

@@ -6,7 +6,7 @@ One task on the world as it is (what launch/clear_table.launch runs):
 Trials like the paper's Tables 7 and 8: for each round, sim_world/reset builds a new scene
 (seed = --seed + round, --count objects), then one task; a summary table at the end:
     rosrun haf_grasp clear_table_client.py --robot pr2 --rounds 10 --count 5 --json out.json
-Private parameters (~mode, ~robot, ~max_attempts, ~known_objects, ~rounds, ~count, ~seed) are
+Private parameters (~mode, ~robot, ~max_attempts, ~max_consecutive_failures, ~known_objects, ~rounds, ~count, ~seed) are
 used when the option is not given. Exit status: 0 done, 1 a goal did not end, 2 bad usage.
 """
 import argparse
@@ -86,6 +86,8 @@ def main():
     p.add_argument('--mode', default=rospy.get_param('~mode', 'table'))
     p.add_argument('--robot', default=rospy.get_param('~robot', ''))
     p.add_argument('--max-attempts', type=int, default=rospy.get_param('~max_attempts', 0))
+    p.add_argument('--max-consecutive-failures', type=int,
+                   default=rospy.get_param('~max_consecutive_failures', 0))
     p.add_argument('--known-objects', action='store_true',
                    default=rospy.get_param('~known_objects', False))
     p.add_argument('--rounds', type=int, default=rospy.get_param('~rounds', 0),
@@ -103,6 +105,7 @@ def main():
         print('clear_table_client: no clear_table action server', file=sys.stderr)
         return 1
     goal = ClearTableGoal(mode=args.mode, robot=args.robot, max_attempts=args.max_attempts,
+                          max_consecutive_failures=args.max_consecutive_failures,
                           known_objects=args.known_objects)
     rounds = []
     for r in range(max(1, args.rounds)):
