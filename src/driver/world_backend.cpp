@@ -61,8 +61,8 @@ double fingertipOffset(const planning::RobotModel& robot) {
     if (!robot.links[i].is_finger) continue;
     for (const auto& shape : robot.links[i].shapes)
       for (const auto& c : shapeCorners(shape))
-        offset = std::max(
-            offset, (poses[i] * shape.link_from_shape * c - tcp.translation()).dot(approach));
+        offset = std::max(offset,
+                          (poses[i] * shape.link_from_shape * c - tcp.translation()).dot(approach));
   }
   return offset;
 }
@@ -85,8 +85,7 @@ WorldBackend::~WorldBackend() {
 }
 
 std::string WorldBackend::start(const planning::JointTrajectory& trajectory, double now) {
-  if (pending_.valid())
-    return "the simulated world is still executing the last grasp";
+  if (pending_.valid()) return "the simulated world is still executing the last grasp";
   const DriverState before = state(now);
   const std::string err = sim_.start(trajectory, simTime(now));
   if (!err.empty()) return err;

@@ -37,8 +37,7 @@ static_assert(static_cast<int>(sim::AttemptOutcome::kSuccess) ==
               ClearTableAttempt::OUTCOME_SUCCESS);
 static_assert(static_cast<int>(sim::AttemptOutcome::kNoGrasp) ==
               ClearTableAttempt::OUTCOME_NO_GRASP);
-static_assert(static_cast<int>(sim::AttemptOutcome::kNoPlan) ==
-              ClearTableAttempt::OUTCOME_NO_PLAN);
+static_assert(static_cast<int>(sim::AttemptOutcome::kNoPlan) == ClearTableAttempt::OUTCOME_NO_PLAN);
 static_assert(static_cast<int>(sim::AttemptOutcome::kApproachCollision) ==
               ClearTableAttempt::OUTCOME_APPROACH_COLLISION);
 static_assert(static_cast<int>(sim::AttemptOutcome::kEmpty) == ClearTableAttempt::OUTCOME_EMPTY);
@@ -124,8 +123,8 @@ ClearTableParameters ClearTableParameters::read(const ros::NodeHandle& pnh, Para
   if (p.robots_dir.empty()) p.robots_dir = HAF_GRASP_DEFAULT_ROBOTS_DIR;
   const std::string limits = sim::TaskLimits{p.max_attempts, p.max_consecutive_failures}.check();
   if (!limits.empty()) throw std::runtime_error("parameter ~" + limits);
-  if (p.basket_size.size() != 3 || !(p.basket_size[0] > 0 && p.basket_size[1] > 0 &&
-                                     p.basket_size[2] > 0))
+  if (p.basket_size.size() != 3 ||
+      !(p.basket_size[0] > 0 && p.basket_size[1] > 0 && p.basket_size[2] > 0))
     throw std::runtime_error("parameter ~basket_size must be 3 positive lengths [m]");
   if (!(p.basket_wall > 0.0)) throw std::runtime_error("parameter ~basket_wall must be > 0 m");
   if (!(p.basket_margin >= 0.0)) throw std::runtime_error("parameter ~basket_margin must be >= 0");
@@ -146,8 +145,10 @@ ClearTable::ClearTable(ros::NodeHandle nh, ros::NodeHandle pnh)
   capture_client_ = nh_.serviceClient<CaptureClouds>(params_.world + "/capture");
   object_client_ = nh_.serviceClient<GetObjectCloud>(params_.world + "/object_cloud");
   gripper_client_ = nh_.serviceClient<GripperCommand>("gripper_command");
-  detect_client_ = std::make_unique<actionlib::SimpleActionClient<CalcGraspsAction>>(nh_, "calc_grasps", true);
-  plan_client_ = std::make_unique<actionlib::SimpleActionClient<PlanGraspAction>>(nh_, "plan_grasp", true);
+  detect_client_ =
+      std::make_unique<actionlib::SimpleActionClient<CalcGraspsAction>>(nh_, "calc_grasps", true);
+  plan_client_ =
+      std::make_unique<actionlib::SimpleActionClient<PlanGraspAction>>(nh_, "plan_grasp", true);
   exec_client_ = std::make_unique<actionlib::SimpleActionClient<ExecuteTrajectoryAction>>(
       nh_, "execute_trajectory", true);
   server_ = std::make_unique<actionlib::SimpleActionServer<ClearTableAction>>(
@@ -191,13 +192,12 @@ std::string ClearTable::taskFromGoal(const ClearTableGoal& goal, Task* task) con
       if (!joint_state_.name.empty() &&
           std::find(joint_state_.name.begin(), joint_state_.name.end(), j) ==
               joint_state_.name.end())
-        return "robot_driver does not drive robot '" + robot + "' (joint_states has no " + j +
-               ")";
+        return "robot_driver does not drive robot '" + robot + "' (joint_states has no " + j + ")";
   }
   const auto& bp = goal.basket_pose;
   const bool pose_zero = bp.position.x == 0 && bp.position.y == 0 && bp.position.z == 0 &&
-                         bp.orientation.x == 0 && bp.orientation.y == 0 &&
-                         bp.orientation.z == 0 && bp.orientation.w == 0;
+                         bp.orientation.x == 0 && bp.orientation.y == 0 && bp.orientation.z == 0 &&
+                         bp.orientation.w == 0;
   if (pose_zero) {
     task->basket_pose = Eigen::Translation3d(params_.basket_x, params_.basket_y, 0.0) *
                         Eigen::AngleAxisd(params_.basket_yaw, Eigen::Vector3d::UnitZ());
@@ -210,7 +210,8 @@ std::string ClearTable::taskFromGoal(const ClearTableGoal& goal, Task* task) con
     size = Eigen::Vector3d(params_.basket_size[0], params_.basket_size[1], params_.basket_size[2]);
   if (task->basket && !(size.minCoeff() > 0.0))
     return "basket_size must be three positive lengths (inner x, y, wall height) or all zero";
-  if (task->basket && !(size.x() > 2 * params_.basket_margin && size.y() > 2 * params_.basket_margin))
+  if (task->basket &&
+      !(size.x() > 2 * params_.basket_margin && size.y() > 2 * params_.basket_margin))
     return "the basket is narrower than twice ~basket_margin";
   task->basket_size = size;
   task->known_objects = goal.known_objects;
@@ -237,8 +238,8 @@ bool ClearTable::detect(const Task& task, const View& view, std::vector<GraspMsg
   g.max_grasps = static_cast<uint32_t>(params_.max_grasps);
   g.max_time = ros::Duration(params_.detect_time);
   if (task.basket) {  // search the inside only: its axis-aligned bounding box, then filter
-    const Eigen::Vector2d half = task.basket_size.head<2>() / 2 -
-                                 Eigen::Vector2d::Constant(params_.basket_margin);
+    const Eigen::Vector2d half =
+        task.basket_size.head<2>() / 2 - Eigen::Vector2d::Constant(params_.basket_margin);
     const Eigen::Matrix2d rot = task.basket_pose.linear().topLeftCorner<2, 2>().cwiseAbs();
     const Eigen::Vector2d extent = rot * half;
     g.use_search_center = true;
@@ -287,8 +288,8 @@ sensor_msgs::PointCloud2 ClearTable::planningCloud(const Task& task,
     for (const auto& p : pts.points)
       if (std::isfinite(p.x)) finite.points.push_back(p);
     appendWalls(finite,
-                sim::basketWalls(task.basket_pose, task.basket_size.head<2>(),
-                                 task.basket_size.z(), params_.basket_wall),
+                sim::basketWalls(task.basket_pose, task.basket_size.head<2>(), task.basket_size.z(),
+                                 params_.basket_wall),
                 0.005);
     pts = finite;
   }
@@ -322,8 +323,10 @@ PlanGraspResultConstPtr ClearTable::plan(const Task& task, const View& view,
     return nullptr;
   }
   const auto r = plan_client_->getResult();
-  if (!r) *why = "plan_grasp: no result";
-  else if (r->status != PlanGraspResult::OK) *why = r->message;
+  if (!r)
+    *why = "plan_grasp: no result";
+  else if (r->status != PlanGraspResult::OK)
+    *why = r->message;
   return r;
 }
 
@@ -365,7 +368,8 @@ void ClearTable::executePick(const Task& task, const PlanGraspResult& plan, Clea
   if (collision)
     setOutcome(a, sim::AttemptOutcome::kApproachCollision, close.message);
   else if (a->width_lifted > params_.held_width)
-    setOutcome(a, sim::AttemptOutcome::kSuccess, "held at " + std::to_string(a->width_lifted) + " m");
+    setOutcome(a, sim::AttemptOutcome::kSuccess,
+               "held at " + std::to_string(a->width_lifted) + " m");
   else if (a->width_closed > params_.held_width)
     setOutcome(a, sim::AttemptOutcome::kSlipped, "lost in the lift");
   else

@@ -44,8 +44,8 @@ StepOutcome commandGripper(ros::ServiceClient& gripper, double width, double* re
   cmd.request.width = width;
   const bool called = gripper.call(cmd);
   out.ok = called && cmd.response.success;
-  out.message = !called || cmd.response.message.empty() ? "service call failed"
-                                                       : cmd.response.message;
+  out.message =
+      !called || cmd.response.message.empty() ? "service call failed" : cmd.response.message;
   if (reached) *reached = cmd.response.width;
   out.seconds = since(t);
   return out;

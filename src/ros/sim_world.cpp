@@ -86,7 +86,8 @@ SimWorldParameters SimWorldParameters::read(const ros::NodeHandle& pnh, ParamRea
   r.get("approach_margin", p.approach_margin);
   if (p.count < 0) throw std::runtime_error("parameter ~count must be >= 0 (0 = an empty table)");
   if (p.seed < 0) throw std::runtime_error("parameter ~seed must be >= 0");
-  if (p.cameras != 1 && p.cameras != 2) throw std::runtime_error("parameter ~cameras must be 1 or 2");
+  if (p.cameras != 1 && p.cameras != 2)
+    throw std::runtime_error("parameter ~cameras must be 1 or 2");
   if (p.table_frame.empty() || p.camera_frame.empty())
     throw std::runtime_error("parameters ~table_frame and ~camera_frame must not be empty");
   if (!(p.approach_margin >= 0.0))
@@ -98,7 +99,7 @@ SimWorld::SimWorld(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh)
   ParamReader reader(pnh_);
   params_ = SimWorldParameters::read(pnh_, &reader);
   ROS_INFO_STREAM("sim_world: " << reader.summary());
-  sim::sceneTypeFromString(params_.scene);         // named error for a bad type, now
+  sim::sceneTypeFromString(params_.scene);           // named error for a bad type, now
   sim::cameraSetupFromString(params_.camera_setup);  // and for a bad camera setup
   object_set_ = sim::ObjectSet::fromSpec(params_.objects);
   const std::string gripper_file =
@@ -121,13 +122,12 @@ SimWorld::SimWorld(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh)
   execute_srv_ = pnh_.advertiseService("execute_grasp", &SimWorld::executeGrasp, this);
   object_srv_ = pnh_.advertiseService("object_cloud", &SimWorld::objectCloud, this);
   reset_srv_ = pnh_.advertiseService("reset", &SimWorld::reset, this);
-  ROS_INFO_STREAM("sim_world: " << world_->objectsLeft() << " objects on the table ("
-                                << params_.scene << ", " << params_.objects << ", seed "
-                                << params_.seed << "), " << params_.cameras
-                                << " camera(s), judge gripper " << judge_->gripper().name << ";"
-                                << objectList(world_->scene())
-                                << "; serving " << pnh_.resolveName("capture") << ", "
-                                << pnh_.resolveName("execute_grasp"));
+  ROS_INFO_STREAM(
+      "sim_world: " << world_->objectsLeft() << " objects on the table (" << params_.scene << ", "
+                    << params_.objects << ", seed " << params_.seed << "), " << params_.cameras
+                    << " camera(s), judge gripper " << judge_->gripper().name << ";"
+                    << objectList(world_->scene()) << "; serving " << pnh_.resolveName("capture")
+                    << ", " << pnh_.resolveName("execute_grasp"));
 }
 
 std::string SimWorld::cameraFrame(int view) const {
@@ -139,7 +139,8 @@ std::unique_ptr<sim::World> SimWorld::build(int count, std::uint64_t seed,
   sim::Scene scene;
   if (!scene_file.empty()) {
     std::ifstream in(scene_file);
-    if (!in) throw sim::SimError(sim::SimErrorCode::kIo, "cannot read scene file '" + scene_file + "'");
+    if (!in)
+      throw sim::SimError(sim::SimErrorCode::kIo, "cannot read scene file '" + scene_file + "'");
     std::stringstream text;
     text << in.rdbuf();
     scene = sim::sceneFromJson(text.str());
@@ -257,8 +258,8 @@ bool SimWorld::executeGrasp(ExecuteGrasp::Request& req, ExecuteGrasp::Response& 
   const std::string& frame = req.tool_pose.header.frame_id;
   if (!frame.empty() && frame != params_.table_frame) {
     res.outcome = ExecuteGraspResponse::REFUSED;
-    res.message = "tool_pose is in '" + frame + "', the world's table frame is '" +
-                  params_.table_frame + "'";
+    res.message =
+        "tool_pose is in '" + frame + "', the world's table frame is '" + params_.table_frame + "'";
     ROS_WARN_STREAM("sim_world: grasp refused: " << res.message);
     return true;
   }
@@ -318,8 +319,7 @@ bool SimWorld::objectCloud(GetObjectCloud::Request& req, GetObjectCloud::Respons
 bool SimWorld::reset(ResetWorld::Request& req, ResetWorld::Response& res) {
   std::lock_guard<std::mutex> lock(mutex_);
   const int count = req.count < 0 ? params_.count : req.count;
-  const std::uint64_t seed =
-      static_cast<std::uint64_t>(req.seed < 0 ? params_.seed : req.seed);
+  const std::uint64_t seed = static_cast<std::uint64_t>(req.seed < 0 ? params_.seed : req.seed);
   const std::string file = req.scene_file.empty() ? params_.scene_file : req.scene_file;
   try {
     world_ = build(count, seed, file);

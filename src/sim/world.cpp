@@ -115,8 +115,9 @@ std::vector<Obstacle> basketWalls(const Eigen::Isometry3d& world_T_basket,
     w.half_extents = along_y ? Eigen::Vector3d(thickness / 2, half.y() + thickness, height / 2)
                              : Eigen::Vector3d(half.x() + thickness, thickness / 2, height / 2);
     Eigen::Isometry3d local = Eigen::Isometry3d::Identity();
-    local.translation() = along_y ? Eigen::Vector3d(sign * (half.x() + thickness / 2), 0, height / 2)
-                                  : Eigen::Vector3d(0, sign * (half.y() + thickness / 2), height / 2);
+    local.translation() = along_y
+                              ? Eigen::Vector3d(sign * (half.x() + thickness / 2), 0, height / 2)
+                              : Eigen::Vector3d(0, sign * (half.y() + thickness / 2), height / 2);
     w.pose = world_T_basket * local;
     walls.push_back(w);
   }

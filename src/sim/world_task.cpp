@@ -65,8 +65,8 @@ std::string TaskLimits::check() const {
   if (max_attempts <= 0)
     return "max_attempts must be > 0 (got " + std::to_string(max_attempts) + ")";
   if (max_consecutive_failures <= 0)
-    return "max_consecutive_failures must be > 0 (got " +
-           std::to_string(max_consecutive_failures) + ")";
+    return "max_consecutive_failures must be > 0 (got " + std::to_string(max_consecutive_failures) +
+           ")";
   return "";
 }
 

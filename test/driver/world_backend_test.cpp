@@ -122,7 +122,7 @@ TEST(WorldBackend, TheTrajectoryWaitsForTheWorld) {
   ASSERT_EQ(b.start(closeAtHome(r), 0.0), "");
   EXPECT_EQ(b.state(1.5).motion, Motion::kMoving);
   EXPECT_EQ(b.state(50.0).motion, Motion::kMoving);  // past the end: still waiting for physics
-  EXPECT_NE(b.start(stayArm(r), 50.0), "");           // refused while the world works
+  EXPECT_NE(b.start(stayArm(r), 50.0), "");          // refused while the world works
   world.release = true;
   EXPECT_EQ(runUntilDone(b, 50.0).motion, Motion::kSucceeded);
   EXPECT_NEAR(b.state(51.0).gripper_width, 0.0, 1e-12);  // touched nothing: closed fully

@@ -35,7 +35,7 @@ struct GraspCommand {
 
 /// What the world did with it.
 struct GraspReport {
-  std::string error;  ///< "" = executed; else why not (the trajectory ends with kError)
+  std::string error;           ///< "" = executed; else why not (the trajectory ends with kError)
   bool collision = false;      ///< the hand hit something on the final approach
   std::string collision_with;  ///< "table", "obstacle", "object <id>"
   bool touched = false;        ///< something between the fingers after closing
@@ -48,8 +48,8 @@ struct GraspReport {
 using GraspExecutor = std::function<GraspReport(const GraspCommand&)>;
 
 struct WorldBackendParameters {
-  SimParameters sim;        ///< the arm (SimBackend)
-  double time_scale = 1.0;  ///< > 0: trajectories and the gripper run this many times faster
+  SimParameters sim;         ///< the arm (SimBackend)
+  double time_scale = 1.0;   ///< > 0: trajectories and the gripper run this many times faster
   double tip_offset = -1.0;  ///< [m] TCP -> fingertips along approach; < 0 = from the URDF
 };
 

@@ -7,9 +7,9 @@
 // sim::TaskLoop's, shared with the benchmark.
 #pragma once
 
+#include "haf_grasp/planning/robot_model.hpp"
 #include "haf_grasp/ros/grasp_msg.hpp"
 #include "haf_grasp/ros/parameters.hpp"
-#include "haf_grasp/planning/robot_model.hpp"
 #include "haf_grasp/sim/world_task.hpp"
 
 #include <actionlib/client/simple_action_client.h>
@@ -85,8 +85,7 @@ class ClearTable {
   /// @throw std::runtime_error if the world cannot be captured.
   View capture();
   ClearTableAttempt runAttempt(const Task& task, const View& view, int index);
-  bool detect(const Task& task, const View& view, std::vector<GraspMsg>* grasps,
-              std::string* why);
+  bool detect(const Task& task, const View& view, std::vector<GraspMsg>* grasps, std::string* why);
   PlanGraspResultConstPtr plan(const Task& task, const View& view,
                                const std::vector<GraspMsg>& grasps, std::string* why);
   void executePick(const Task& task, const PlanGraspResult& plan, ClearTableAttempt* a);
