@@ -55,7 +55,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(driver_test PRIVATE HAF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   # World backend: the grasp handed to the world at the closing, the gripper reading after it.
   catkin_add_gtest(world_backend_test test/driver/world_backend_test.cpp)
-  target_link_libraries(world_backend_test haf_grasp_driver gtest_main)
+  target_link_libraries(world_backend_test haf_grasp_driver haf_grasp_sim gtest_main)
   target_compile_definitions(world_backend_test PRIVATE HAF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
   find_package(rostest REQUIRED)

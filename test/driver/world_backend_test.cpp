@@ -4,6 +4,7 @@
 #include "haf_grasp/driver/world_backend.hpp"
 #include "haf_grasp/planning/kinematics.hpp"
 #include "haf_grasp/planning/robot_model.hpp"
+#include "haf_grasp/sim/gripper.hpp"
 
 #include <gtest/gtest.h>
 
@@ -167,4 +168,21 @@ TEST(WorldBackend, TimeScaleRunsTrajectoriesFaster) {
   EXPECT_THROW(WorldBackend(r, world.executor(), WorldBackendParameters{{}, 0.0, -1.0}),
                std::invalid_argument);
   EXPECT_THROW(WorldBackend(r, driver::GraspExecutor{}), std::invalid_argument);
+}
+
+TEST(WorldBackend, EachRobotsJudgeHandIsItsUrdfHand) {
+  // clear_table.launch judges grasps with config/grippers/<robot>_urdf.yaml: the opening of the
+  // robot's YAML, the finger and palm boxes of its URDF (the planner's collision shapes).
+  for (const char* name : {"pr2", "schunk_lwa", "kuka_lwr"}) {
+    const auto r = planning::loadRobotModel(std::string(HAF_SOURCE_DIR) + "/config/robots", name);
+    const haf_grasp::sim::GripperParameters g = haf_grasp::sim::loadGripper(
+        std::string(HAF_SOURCE_DIR) + "/config/grippers/" + name + "_urdf.yaml");
+    EXPECT_DOUBLE_EQ(g.max_opening, r.max_opening_width) << name;
+    for (const auto& link : r.links) {
+      if (!link.is_finger || link.shapes.empty()) continue;
+      const Eigen::Vector3d box = link.shapes.front().size;
+      EXPECT_DOUBLE_EQ(g.finger_depth, box.maxCoeff()) << name << " " << link.name;
+      EXPECT_DOUBLE_EQ(g.finger_thickness, box.minCoeff()) << name << " " << link.name;
+    }
+  }
 }
