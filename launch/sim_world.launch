@@ -11,6 +11,7 @@
   <arg name="camera_setup" default="head" doc="head (robot head) or side (clutter benchmark view)"/>
   <arg name="gripper" default="generic_8cm" doc="the judge's gripper (config/grippers/GRIPPER.yaml or a path)"/>
   <arg name="table_frame" default="table" doc="the world frame: z up, table top at z = 0"/>
+  <arg name="robot" default="" doc="publish tf table -> this robot's base link (empty: robot_driver does)"/>
   <node pkg="haf_grasp" type="sim_world" name="sim_world" output="screen" required="true">
     <param name="scene" value="$(arg scene)"/>
     <param name="objects" value="$(arg objects)"/>
@@ -21,5 +22,6 @@
     <param name="camera_setup" value="$(arg camera_setup)"/>
     <param name="gripper" value="$(arg gripper)"/>
     <param name="table_frame" value="$(arg table_frame)"/>
+    <param name="robot" value="$(arg robot)"/>
   </node>
 </launch>

@@ -1,5 +1,6 @@
 #include "haf_grasp/ros/sim_world.hpp"
 
+#include "haf_grasp/planning/robot_model.hpp"
 #include "haf_grasp/ros/conversions.hpp"
 #include "haf_grasp/sim/error.hpp"
 
@@ -84,6 +85,8 @@ SimWorldParameters SimWorldParameters::read(const ros::NodeHandle& pnh, ParamRea
   r.get("camera_frame", p.camera_frame);
   r.get("noise", p.noise);
   r.get("approach_margin", p.approach_margin);
+  r.get("robot", p.robot);
+  r.get("robots_dir", p.robots_dir);
   if (p.count < 0) throw std::runtime_error("parameter ~count must be >= 0 (0 = an empty table)");
   if (p.seed < 0) throw std::runtime_error("parameter ~seed must be >= 0");
   if (p.cameras != 1 && p.cameras != 2)
@@ -167,6 +170,16 @@ void SimWorld::publishCameraTf() {
     t.header.frame_id = params_.table_frame;
     t.header.stamp = ros::Time::now();
     t.child_frame_id = cameraFrame(i);
+    tfs.push_back(t);
+  }
+  if (!params_.robot.empty()) {  // robot base <- table, as robot_driver's publish_base_tf
+    const planning::RobotModel robot = planning::loadRobotModel(
+        params_.robots_dir.empty() ? HAF_GRASP_DEFAULT_ROBOTS_DIR : params_.robots_dir,
+        params_.robot);
+    geometry_msgs::TransformStamped t = tf2::eigenToTransform(robot.table_from_base);
+    t.header.frame_id = params_.table_frame;
+    t.header.stamp = ros::Time::now();
+    t.child_frame_id = robot.base_link;
     tfs.push_back(t);
   }
   static_tf_.sendTransform(tfs);

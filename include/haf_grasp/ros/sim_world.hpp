@@ -33,7 +33,9 @@ namespace haf_grasp {
 /// ("sim_camera": frames <camera_frame><i>_optical_frame), ~noise (true: Kinect noise model),
 /// ~approach_margin [m] (0.01: the judge's grasp centre lies this far before the arm's
 /// fingertips; over the last part of its approach the hand stops at the first contact instead of
-/// colliding, as an arm with contact sensing would: the planner placed it from a noisy cloud).
+/// colliding, as an arm with contact sensing would: the planner placed it from a noisy cloud),
+/// ~robot ("" = none; else the static tf table_frame -> that robot's base link from its YAML, for a
+/// world without robot_driver, which publishes it too), ~robots_dir ("" = config/robots).
 struct SimWorldParameters {
   std::string scene = "pile", objects = "procedural", scene_file;
   int count = 3, seed = 0, cameras = 1;
@@ -41,6 +43,7 @@ struct SimWorldParameters {
               camera_frame = "sim_camera";
   bool noise = true;
   double approach_margin = 0.01;
+  std::string robot, robots_dir;
 
   /// @throw std::runtime_error naming the parameter if it has the wrong type or is invalid.
   static SimWorldParameters read(const ros::NodeHandle& pnh, ParamReader* reader = nullptr);
