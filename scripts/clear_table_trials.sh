@@ -4,6 +4,7 @@
 # scene (sim_world/reset, seed SEED + round). Runs launch/clear_table.launch (no rviz) on its own
 # ROS master port, niced; writes out/clear_table/<robot>_<mode>.json and prints a Markdown table.
 #   bash scripts/clear_table_trials.sh                    ROUNDS=10 COUNT=5 SEED=100 ROBOTS="pr2 ..."
+#   CAMERAS=2 (the second camera's cloud goes to calc_grasps as additional_clouds)
 # Needs a built workspace (WS, default <clone>_ws).
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
@@ -14,6 +15,7 @@ SEED="${SEED:-100}"
 ROBOTS="${ROBOTS:-schunk_lwa pr2 kuka_lwr}"
 BASKET_ROBOT="${BASKET_ROBOT:-pr2}"
 TIME_SCALE="${TIME_SCALE:-10}"
+CAMERAS="${CAMERAS:-1}"
 PORT="${ROS_PORT:-11397}"
 OUT="${OUT:-$ROOT/out/clear_table}"
 export PATH=/usr/bin:/bin:$PATH
@@ -30,7 +32,7 @@ trap cleanup EXIT
 run() {  # robot scene mode
   local robot=$1 scene=$2 mode=$3
   nice -n 10 roslaunch -p "$PORT" haf_grasp clear_table.launch robot:="$robot" scene:="$scene" \
-    count:="$COUNT" seed:="$SEED" time_scale:="$TIME_SCALE" run:=false \
+    count:="$COUNT" seed:="$SEED" time_scale:="$TIME_SCALE" cameras:="$CAMERAS" run:=false \
     > "$OUT/${robot}_${mode}.log" 2>&1 &
   launch_pid=$!
   nice -n 10 /usr/bin/python3 "$ROOT/scripts/clear_table_client.py" --robot "$robot" --mode "$mode" \

@@ -225,6 +225,7 @@ ClearTable::View ClearTable::capture() {
     throw std::runtime_error("no cloud from " + capture_client_.getService());
   View v;
   v.cloud = srv.response.clouds.front();
+  v.more.assign(srv.response.clouds.begin() + 1, srv.response.clouds.end());
   v.objects_left = srv.response.objects_left;
   v.seconds = since(t);
   return v;
@@ -234,6 +235,7 @@ bool ClearTable::detect(const Task& task, const View& view, std::vector<GraspMsg
                         std::string* why) {
   CalcGraspsGoal g;
   g.cloud = view.cloud;
+  g.additional_clouds = view.more;  // a second camera (the paper's two Kinects), fused by tf
   g.grasp_frame = params_.table_frame;
   g.max_grasps = static_cast<uint32_t>(params_.max_grasps);
   g.max_time = ros::Duration(params_.detect_time);
