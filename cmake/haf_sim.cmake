@@ -27,6 +27,8 @@ target_link_libraries(haf_grasp_sim PUBLIC haf_grasp_core Eigen3::Eigen nlohmann
 haf_add_ros_free_library(haf_grasp_training_sim
   src/training/judged_dataset.cpp
   src/training/pipeline.cpp
+  src/training/example_cache.cpp
+  src/training/report.cpp
 )
 target_link_libraries(haf_grasp_training_sim PUBLIC haf_grasp_training haf_grasp_sim)
 add_executable(haf_train src/cli/haf_train.cpp)
@@ -54,4 +56,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(training_test test/unit/training_test.cpp TIMEOUT 900)
   target_link_libraries(training_test haf_grasp_training_sim gtest_main)
   target_compile_definitions(training_test PRIVATE HAF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  # The judged-example cache format (seconds).
+  catkin_add_gtest(training_cache_test test/unit/training_cache_test.cpp)
+  target_link_libraries(training_cache_test haf_grasp_training_sim gtest_main)
 endif()

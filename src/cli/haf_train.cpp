@@ -13,6 +13,9 @@
 //                   [--focused PERCENT]  (share of judged windows drawn among protruding ones)
 //                   [--prefilter-scenes N]  (scenes the detector's first stage is fitted on; 0 =
 //                   none)
+//                   [--votes N] (judgements per window, odd) [--split-votes drop|weight]
+//                   [--hard-cases PERCENT] (share of hard-case scenes)
+//                   [--camera side|head] [--views N] (the clouds of the judged scenes)
 //       the judge-labelled pipeline (src/training/pipeline.cpp): writes the model folder,
 //       MANIFEST.md and report.md with the paper's evaluations.
 //
@@ -187,7 +190,8 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   double focused = -1, max_corr = -1, max_shaf = -1;
   long features = -1, pool = -1, max_train = -1;
   long seed = 1, train_scenes = -1, test_scenes = -1, bench_rounds = -1, threads = 0,
-       prefilter_scenes = -1;
+       prefilter_scenes = -1, votes = -1, hard = -1, views = -1;
+  std::string split, camera;
   for (ArgWalker w(args); !w.done(); w.next()) {
     auto value = [&w]() { return w.value(); };
     const std::string& a = w.flag();
@@ -227,6 +231,16 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
       pool = parseInt(a, value(), 1, 1000000);
     else if (a == "--max-train")
       max_train = parseInt(a, value(), 10, 10000000);
+    else if (a == "--votes")
+      votes = parseInt(a, value(), 1, 255);
+    else if (a == "--split-votes")
+      split = value();
+    else if (a == "--hard-cases")
+      hard = parseInt(a, value(), 0, 100);
+    else if (a == "--camera")
+      camera = value();
+    else if (a == "--views")
+      views = parseInt(a, value(), 1, 2);
     else
       throw UsageError("unknown option '" + a + "'");
   }
@@ -249,6 +263,18 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   if (focused >= 0) p.train_data.focused_fraction = p.test_data.focused_fraction = focused;
   if (bench_rounds >= 0) p.bench_rounds = static_cast<int>(bench_rounds);
   if (prefilter_scenes >= 0) p.prefilter_scenes = static_cast<int>(prefilter_scenes);
+  if (votes > 0 && votes % 2 == 0) throw UsageError("--votes must be odd");
+  if (!split.empty() && split != "drop" && split != "weight")
+    throw UsageError("--split-votes must be drop or weight");
+  if (!split.empty())
+    p.split_votes = split == "drop" ? PipelineParameters::SplitVotes::kDrop
+                                    : PipelineParameters::SplitVotes::kDownWeight;
+  for (JudgedDatasetParameters* d : {&p.train_data, &p.test_data}) {
+    if (votes > 0) d->votes = static_cast<int>(votes);
+    if (hard >= 0) d->hard_case_fraction = hard / 100.0;
+    if (views > 0) d->views = static_cast<int>(views);
+    if (!camera.empty()) d->camera = sim::cameraSetupFromString(camera);
+  }
   const PipelineReport r = runPipeline(p, out, work, command_line, std::cerr);
   std::cout << std::fixed << std::setprecision(4) << "test accuracy " << r.model.test.accuracy()
             << " (raw heights " << r.raw_heights.test.accuracy() << "), " << r.model.support_vectors

@@ -2,11 +2,16 @@
 
 #include "haf_grasp/core/grasp_detector.hpp"
 
+#include <stdexcept>
+
 namespace haf_grasp {
 namespace sim {
 
-HafMethod::HafMethod(const std::string& model_dir, std::string name) : name_(std::move(name)) {
-  DetectorParameters params = DetectorParameters::top();
+HafMethod::HafMethod(const std::string& model_dir, std::string name, const std::string& profile)
+    : name_(std::move(name)) {
+  if (profile != "top" && profile != "full")
+    throw std::invalid_argument("HafMethod: unknown profile '" + profile + "' (top, full)");
+  DetectorParameters params = profile == "full" ? DetectorParameters::full() : DetectorParameters::top();
   params.threads = 1;
   detector_ = std::make_unique<GraspDetector>(GraspDetector::fromModelDir(model_dir, params));
 }

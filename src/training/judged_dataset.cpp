@@ -4,6 +4,8 @@
 #include "haf_grasp/sim/error.hpp"
 #include "haf_grasp/training/augmentation.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -49,12 +51,14 @@ double maxHeight(const GridMatrix& h, int row0, int col0, int r0, int r1, int c0
 // The fused cloud of the default views 0 and 1 (the paper's two Kinects on either side of the
 // table) in the world (table) frame, cropped to the search square; zmax = highest point.
 std::vector<Eigen::Vector3f> fusedCloud(const sim::Scene& scene, std::uint64_t scene_seed,
-                                        int views, double search_half,
+                                        const JudgedDatasetParameters& p,
                                         const sim::DepthSensor& sensor, double& zmax) {
+  const int views = p.views;
+  const double search_half = p.search_half;
   std::vector<Eigen::Vector3f> pts;
   zmax = 0.0;
   for (int v = 0; v < views; ++v) {
-    const Eigen::Isometry3d world_T_camera = sim::defaultCameraPose(v);
+    const Eigen::Isometry3d world_T_camera = sim::cameraPose(p.camera, v);
     const sim::DepthImage image =
         sensor.render(scene, world_T_camera, mix(scene_seed, 17 + static_cast<std::uint64_t>(v)));
     for (const auto& c : sensor.toCloud(image)) {
@@ -68,19 +72,65 @@ std::vector<Eigen::Vector3f> fusedCloud(const sim::Scene& scene, std::uint64_t s
   return pts;
 }
 
+// The scene type and objects of a hard-case scene (procedural: the rim, edge and flat cases
+// need the kind; the wide box is sized from the gripper).
+sim::SceneType hardCaseType(HardCase c) {
+  switch (c) {
+    case HardCase::kSmallOnBox:
+      return sim::SceneType::kStacked;
+    case HardCase::kBasketWall:
+      return sim::SceneType::kBasket;
+    default:
+      return sim::SceneType::kSingle;
+  }
+}
+
+sim::ObjectSet hardCaseObjects(HardCase c, const sim::ObjectSet& procedural,
+                               const sim::GripperParameters& gripper, sim::Rng& rng) {
+  sim::ObjectSet set;
+  switch (c) {
+    case HardCase::kBowlRim:
+      set.kinds = {sim::ProceduralKind::kBowl};
+      return set;
+    case HardCase::kBoxEdge:
+      set.kinds = {sim::ProceduralKind::kBox};
+      return set;
+    case HardCase::kFlatOnTable:
+      set.kinds = {sim::ProceduralKind::kFlat};
+      return set;
+    case HardCase::kWiderThanOpening: {
+      const double w = gripper.max_opening;
+      const Eigen::Vector3d half(rng.uniform(0.6, 0.9) * w, rng.uniform(0.6, 0.9) * w,
+                                 rng.uniform(0.02, 0.06));
+      set.models = {std::make_shared<const sim::ObjectModel>(
+          sim::makeBoxModel("wide_box", half, rng.uniform(0.2, 0.6)))};
+      return set;
+    }
+    default:
+      return procedural;
+  }
+}
+
 // Scene s of a dataset: its seed, type, object set and the generator state after drawing them.
 struct SceneDraw {
   std::uint64_t seed;
   sim::SceneType type;
   bool use_meshes;
+  HardCase hard;
   sim::Rng rng;
 };
 SceneDraw drawScene(std::uint64_t seed, int s, const JudgedDatasetParameters& p, bool have_meshes) {
   const std::uint64_t scene_seed = mix(seed, static_cast<std::uint64_t>(s));
   sim::Rng rng(mix(scene_seed, 3));
-  const sim::SceneType type = pickType(p.mix, rng);
-  const bool use_meshes = have_meshes && rng.uniform() < p.mesh_fraction;
-  return {scene_seed, type, use_meshes, rng};
+  sim::SceneType type = pickType(p.mix, rng);
+  bool use_meshes = have_meshes && rng.uniform() < p.mesh_fraction;
+  HardCase hard = HardCase::kNone;
+  if (p.hard_case_fraction > 0.0 && rng.uniform() < p.hard_case_fraction) {
+    hard = static_cast<HardCase>(1 + rng.uniformInt(0, kHardCaseCount - 2));
+    type = hardCaseType(hard);
+    use_meshes = false;
+  }
+  return {scene_seed, type, use_meshes, hard, rng};
 }
 
 // Generates the scene (false if it cannot be generated, e.g. does not settle).
@@ -98,11 +148,53 @@ bool makeScene(const sim::ObjectSet& objects, sim::SceneType type, std::uint64_t
   return true;
 }
 
-JudgedDataset oneScene(const sim::ObjectSet& objects, sim::SceneType type, std::uint64_t scene_seed,
-                       const JudgedDatasetParameters& p, const sim::GraspJudge& judge,
-                       const sim::DepthSensor& sensor, sim::Rng& rng) {
+// The objects of a drawn scene.
+sim::ObjectSet sceneObjects(SceneDraw& sd, const sim::ObjectSet& procedural,
+                            const sim::ObjectSet* meshes, const JudgedDatasetParameters& p) {
+  if (sd.hard != HardCase::kNone) return hardCaseObjects(sd.hard, procedural, p.gripper, sd.rng);
+  return sd.use_meshes ? *meshes : procedural;
+}
+
+// The grasp moved by up to +-shift per axis and turned by up to +-angle about the vertical
+// (roll) and about a random horizontal axis (tilt of the approach).
+Grasp perturbed(const Grasp& g, double shift, double angle, sim::Rng& rng) {
+  Grasp out = g;
+  out.center += Eigen::Vector3d(rng.uniform(-shift, shift), rng.uniform(-shift, shift),
+                                rng.uniform(-shift, shift));
+  const double axis_angle = rng.uniform(0.0, 2.0 * kPi);
+  const Eigen::Matrix3d r =
+      (Eigen::AngleAxisd(rng.uniform(-angle, angle), Eigen::Vector3d::UnitZ()) *
+       Eigen::AngleAxisd(rng.uniform(-angle, angle),
+                         Eigen::Vector3d(std::cos(axis_angle), std::sin(axis_angle), 0.0)))
+          .toRotationMatrix();
+  out.approach = r * g.approach;
+  out.closing = r * g.closing;
+  return out;
+}
+
+// The grasp and votes - 1 perturbed copies through the judge: the first one's outcome and the
+// number of successes.
+struct Votes {
+  sim::GraspOutcome nominal;
+  int successes;
+};
+Votes judgeVotes(const sim::Scene& scene, const Grasp& g, const JudgedDatasetParameters& p,
+                 const sim::GraspJudge& judge, sim::Rng& rng) {
+  Votes v{judge.judge(scene, g).outcome, 0};
+  v.successes = v.nominal == sim::GraspOutcome::kSuccess;
+  for (int j = 1; j < p.votes; ++j)
+    v.successes += judge.judge(scene, perturbed(g, p.vote_shift, p.vote_angle, rng)).outcome ==
+                   sim::GraspOutcome::kSuccess;
+  return v;
+}
+
+JudgedDataset oneScene(const sim::ObjectSet& objects, sim::SceneType type, HardCase hard,
+                       std::uint64_t scene_seed, const JudgedDatasetParameters& p,
+                       const sim::GraspJudge& judge, const sim::DepthSensor& sensor,
+                       sim::Rng& rng) {
   JudgedDataset out;
   out.data.window = p.grid.window;
+  out.votes = p.votes;
   sim::Scene scene;
   if (!makeScene(objects, type, scene_seed, p, rng, scene)) {
     out.scenes_failed = 1;
@@ -111,7 +203,7 @@ JudgedDataset oneScene(const sim::ObjectSet& objects, sim::SceneType type, std::
   out.scenes_ok = 1;
   double zmax = 0.0;
   const std::vector<Eigen::Vector3f> pts =
-      fusedCloud(scene, scene_seed, p.views, p.search_half, sensor, zmax);
+      fusedCloud(scene, scene_seed, p, sensor, zmax);
   if (pts.empty()) return out;
   SearchArea area;
   area.size = Eigen::Vector2d::Constant(2.0 * p.search_half);
@@ -167,24 +259,18 @@ JudgedDataset oneScene(const sim::ObjectSet& objects, sim::SceneType type, std::
       g.roll = h.roll;
       g.opening_width = p.gripper.max_opening;
       const auto t0 = std::chrono::steady_clock::now();
-      const sim::JudgeResult jr = judge.judge(scene, g);
-      // Robustness: the same grasp shifted along the closing axis must end the same way.
-      bool consistent = true;
-      for (int j = 1; j <= p.consistency_checks; ++j) {
-        Grasp gj = g;
-        gj.center += ((j % 2) ? 1.0 : -1.0) * p.consistency_shift * ((j + 1) / 2) * closing;
-        const bool ok = judge.judge(scene, gj).outcome == sim::GraspOutcome::kSuccess;
-        consistent = consistent && ok == (jr.outcome == sim::GraspOutcome::kSuccess);
-      }
+      const Votes v = judgeVotes(scene, g, p, judge, rng);
       out.judge_seconds +=
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       for (int r = 0; r < w; ++r)
         for (int c = 0; c < w; ++c)
           out.data.heights.push_back(grid.heights(win.row0 + r, win.col0 + c));
-      out.data.labels.push_back(jr.outcome == sim::GraspOutcome::kSuccess ? 1 : -1);
+      out.data.labels.push_back(2 * v.successes > p.votes ? 1 : -1);
       out.scene_type.push_back(static_cast<std::uint8_t>(type));
-      out.outcome.push_back(static_cast<std::uint8_t>(jr.outcome));
-      out.consistent.push_back(consistent ? 1 : 0);
+      out.outcome.push_back(static_cast<std::uint8_t>(v.nominal));
+      out.consistent.push_back(v.successes == 0 || v.successes == p.votes ? 1 : 0);
+      out.success_votes.push_back(static_cast<std::uint8_t>(v.successes));
+      out.hard_case.push_back(static_cast<std::uint8_t>(hard));
     }
   }
   return out;
@@ -192,8 +278,19 @@ JudgedDataset oneScene(const sim::ObjectSet& objects, sim::SceneType type, std::
 
 }  // namespace
 
+const char* toString(HardCase c) {
+  static const char* names[] = {"none",       "bowl rim",    "box edge",
+                                "flat object on the table", "small object on a box",
+                                "next to a basket wall", "wider than the opening"};
+  const int i = static_cast<int>(c);
+  return i >= 0 && i < kHardCaseCount ? names[i] : "?";
+}
+
 void JudgedDataset::append(const JudgedDataset& o) {
   data.window = o.data.window;
+  votes = o.votes;
+  success_votes.insert(success_votes.end(), o.success_votes.begin(), o.success_votes.end());
+  hard_case.insert(hard_case.end(), o.hard_case.begin(), o.hard_case.end());
   data.append(o.data);
   scene_type.insert(scene_type.end(), o.scene_type.begin(), o.scene_type.end());
   outcome.insert(outcome.end(), o.outcome.begin(), o.outcome.end());
@@ -212,6 +309,8 @@ JudgedDataset generateJudgedDataset(const sim::ObjectSet& procedural, const sim:
   if (p.rolls_per_scene < 1 || p.judged_per_roll < 1)
     throw std::invalid_argument(
         "generateJudgedDataset: rolls_per_scene and judged_per_roll must be >= 1");
+  if (p.votes < 1 || p.votes % 2 == 0 || p.votes > 255)
+    throw std::invalid_argument("generateJudgedDataset: votes must be odd, in [1, 255]");
   const bool have_meshes = meshes && !meshes->models.empty();
   const sim::GraspJudge judge(p.gripper, p.judge);
   const sim::DepthSensor sensor;
@@ -221,8 +320,9 @@ JudgedDataset generateJudgedDataset(const sim::ObjectSet& procedural, const sim:
   auto worker = [&]() {
     for (int s = next++; s < p.scenes; s = next++) {
       SceneDraw sd = drawScene(seed, s, p, have_meshes);
-      per_scene[static_cast<std::size_t>(s)] = oneScene(sd.use_meshes ? *meshes : procedural,
-                                                        sd.type, sd.seed, p, judge, sensor, sd.rng);
+      const sim::ObjectSet objects = sceneObjects(sd, procedural, meshes, p);
+      per_scene[static_cast<std::size_t>(s)] =
+          oneScene(objects, sd.type, sd.hard, sd.seed, p, judge, sensor, sd.rng);
       const int d = ++done;
       if (progress) {
         std::lock_guard<std::mutex> lock(progress_mutex);
@@ -238,6 +338,7 @@ JudgedDataset generateJudgedDataset(const sim::ObjectSet& procedural, const sim:
   for (auto& t : pool) t.join();
   JudgedDataset all;
   all.data.window = p.grid.window;
+  all.votes = p.votes;
   for (const auto& d : per_scene) all.append(d);
   return all;
 }
@@ -255,12 +356,12 @@ std::vector<std::vector<Eigen::Vector3f>> sceneClouds(const sim::ObjectSet& proc
   auto worker = [&]() {
     for (int k = next++; k < count; k = next++) {
       SceneDraw sd = drawScene(seed, first + k, p, have_meshes);
+      const sim::ObjectSet objects = sceneObjects(sd, procedural, meshes, p);
       sim::Scene scene;
-      if (!makeScene(sd.use_meshes ? *meshes : procedural, sd.type, sd.seed, p, sd.rng, scene))
-        continue;
+      if (!makeScene(objects, sd.type, sd.seed, p, sd.rng, scene)) continue;
       double zmax = 0.0;
       clouds[static_cast<std::size_t>(k)] =
-          fusedCloud(scene, sd.seed, p.views, p.search_half, sensor, zmax);
+          fusedCloud(scene, sd.seed, p, sensor, zmax);
     }
   };
   const int threads = p.threads > 0
@@ -294,7 +395,10 @@ JudgedDataset balanced(const JudgedDataset& in, std::uint64_t seed, bool consist
   out.scenes_ok = in.scenes_ok;
   out.scenes_failed = in.scenes_failed;
   out.judge_seconds = in.judge_seconds;
+  out.votes = in.votes;
   for (std::size_t i : keep) {
+    out.success_votes.push_back(in.success_votes[i]);
+    out.hard_case.push_back(in.hard_case[i]);
     out.scene_type.push_back(in.scene_type[i]);
     out.outcome.push_back(in.outcome[i]);
     out.consistent.push_back(in.consistent[i]);

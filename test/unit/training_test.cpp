@@ -202,7 +202,7 @@ TEST(JudgedDataset, DeterministicAndThreadIndependent) {
   p.scenes = 3;
   p.rolls_per_scene = 1;
   p.judged_per_roll = 3;
-  p.consistency_checks = 2;
+  p.votes = 3;
   p.threads = 1;
   const sim::ObjectSet objects = sim::ObjectSet::fromSpec("procedural:box,cylinder");
   const JudgedDataset a = generateJudgedDataset(objects, nullptr, p, 5);
@@ -213,10 +213,65 @@ TEST(JudgedDataset, DeterministicAndThreadIndependent) {
   EXPECT_EQ(a.data.heights, b.data.heights);
   EXPECT_EQ(a.outcome, b.outcome);
   EXPECT_EQ(a.consistent, b.consistent);
+  EXPECT_EQ(a.success_votes, b.success_votes);
   ASSERT_EQ(a.data.heights.size(), a.data.size() * 196);
-  for (std::size_t i = 0; i < a.data.size(); ++i)
-    EXPECT_EQ(a.data.labels[i] > 0,
-              a.outcome[i] == static_cast<std::uint8_t>(sim::GraspOutcome::kSuccess));
+  ASSERT_EQ(a.success_votes.size(), a.data.size());
+  EXPECT_EQ(a.votes, 3);
+  // Majority of 3 votes; unanimous = 0 or 3 successes.
+  for (std::size_t i = 0; i < a.data.size(); ++i) {
+    EXPECT_EQ(a.data.labels[i] > 0, a.success_votes[i] >= 2) << i;
+    EXPECT_EQ(a.consistent[i] == 1, a.success_votes[i] == 0 || a.success_votes[i] == 3) << i;
+  }
+}
+
+TEST(JudgedDataset, EvenOrZeroVotesAreRefused) {
+  JudgedDatasetParameters p;
+  p.scenes = 1;
+  const sim::ObjectSet objects = sim::ObjectSet::fromSpec("procedural:box");
+  for (int v : {0, 2, 4}) {
+    p.votes = v;
+    EXPECT_THROW(generateJudgedDataset(objects, nullptr, p, 1), std::invalid_argument) << v;
+  }
+}
+
+TEST(JudgedDataset, HardCaseScenesAreTaggedAndWideBoxesNeverSucceed) {
+  // Every scene a hard case: each example carries its case; the case decides the scene type
+  // (small object on a box: stacked; basket wall: basket; the others: a single object); a box
+  // wider than the opening in both directions is never grasped.
+  JudgedDatasetParameters p;
+  p.scenes = 12;
+  p.rolls_per_scene = 1;
+  p.judged_per_roll = 2;
+  p.hard_case_fraction = 1.0;
+  p.min_objects = 2;
+  p.max_objects = 3;
+  const JudgedDataset d =
+      generateJudgedDataset(sim::ObjectSet::fromSpec("procedural"), nullptr, p, 21);
+  ASSERT_GT(d.data.size(), 0u);
+  ASSERT_EQ(d.hard_case.size(), d.data.size());
+  std::set<int> seen;
+  for (std::size_t i = 0; i < d.data.size(); ++i) {
+    const auto c = static_cast<HardCase>(d.hard_case[i]);
+    seen.insert(d.hard_case[i]);
+    EXPECT_NE(c, HardCase::kNone);
+    const auto t = static_cast<sim::SceneType>(d.scene_type[i]);
+    if (c == HardCase::kSmallOnBox)
+      EXPECT_EQ(t, sim::SceneType::kStacked);
+    else if (c == HardCase::kBasketWall)
+      EXPECT_EQ(t, sim::SceneType::kBasket);
+    else
+      EXPECT_EQ(t, sim::SceneType::kSingle);
+    if (c == HardCase::kWiderThanOpening) {
+      EXPECT_LT(d.data.labels[i], 0) << i;
+    }
+  }
+  EXPECT_GE(seen.size(), 4u);
+  // Off (the default): no example is a hard case.
+  p.hard_case_fraction = 0.0;
+  p.scenes = 3;
+  const JudgedDataset n =
+      generateJudgedDataset(sim::ObjectSet::fromSpec("procedural"), nullptr, p, 21);
+  for (auto c : n.hard_case) EXPECT_EQ(c, 0);
 }
 
 TEST(JudgedDataset, SmallBoxCentredIsPositiveWideBoxIsNot) {
@@ -228,7 +283,6 @@ TEST(JudgedDataset, SmallBoxCentredIsPositiveWideBoxIsNot) {
   p.rolls_per_scene = 2;
   p.judged_per_roll = 4;
   p.focused_fraction = 1.0;
-  p.consistency_checks = 0;
   sim::ObjectSet small, wide;
   auto box = [](const std::string& n, double hx, double hy, double hz, double m) {
     return std::make_shared<const sim::ObjectModel>(
@@ -272,8 +326,17 @@ TEST(Pipeline, QuickProfileBeatsChanceAndShipsALoadableModel) {
   EXPECT_NE(readAll(out + "/MANIFEST.md")
                 .find("support vectors | " + std::to_string(r.model.support_vectors)),
             std::string::npos);
-  // 4 methods x 2 scene types in the end-to-end benchmark.
-  EXPECT_EQ(r.bench.size(), 8u);
+  // haf-top, haf-full, raw heights, highest, random x single, pile, packed in the benchmark.
+  ASSERT_EQ(r.bench.size(), 15u);
+  EXPECT_EQ(r.bench[0].method, "haf-top");
+  EXPECT_EQ(r.bench[1].method, "haf-full");
+  // The report names the hard cases and the votes.
+  const std::string report = readAll(out + "/report.md");
+  for (const char* s : {"bowl rim", "box edge", "flat object on the table", "small object on a box",
+                        "next to a basket wall", "wider than the opening", "judged 3 times",
+                        "Table 2", "Tables 3/4", "Table 5", "Section 5.2", "haf-full"})
+    EXPECT_NE(report.find(s), std::string::npos) << s;
+  EXPECT_GT(r.train_data.judge_calls, r.train_data.judged);
   // The detector loads the trained folder and finds grasps on the project's demo scene.
   const GraspDetector det = GraspDetector::fromModelDir(out, DetectorParameters::top());
   EXPECT_EQ(det.features().size(), p.features);

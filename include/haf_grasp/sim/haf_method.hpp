@@ -13,10 +13,14 @@ namespace sim {
 
 class HafMethod : public GraspMethod {
  public:
-  /// Loads the model (features.txt, range.txt, model.svm) from @p model_dir with the `top`
-  /// profile, single-threaded (the benchmark already runs rounds in parallel).
-  /// @throw std::runtime_error naming the model file and the problem.
-  explicit HafMethod(const std::string& model_dir, std::string name = "haf");
+  /// Loads the model (features.txt, range.txt, model.svm) from @p model_dir with the detector
+  /// profile @p profile ("top": vertical grasps, fully open; "full": the 7-D search with tilts
+  /// and narrowed openings), single-threaded (the benchmark already runs rounds in parallel).
+  /// The grasps go to the judge as the detector outputs them (approach, closing, opening).
+  /// @throw std::runtime_error naming the model file and the problem; std::invalid_argument
+  ///        for an unknown profile.
+  explicit HafMethod(const std::string& model_dir, std::string name = "haf",
+                     const std::string& profile = "top");
   ~HafMethod() override;
   std::string name() const override { return name_; }
   /// The cloud is passed in the world (table) frame, z up, table at z = 0, NaNs removed.

@@ -6,6 +6,8 @@
 // turn each into the grasp the detector would output for it (centre = window centre on the
 // top surface, vertical approach, closing axis = roll, fully open) and let GraspJudge execute
 // it in MuJoCo. success => +1, anything else (approach collision, empty, slipped) => -1.
+// With votes > 1 the grasp is judged again under small perturbations (centre, roll, tilt) and
+// the label is the majority; a window whose votes are split is marked (not unanimous).
 #pragma once
 
 #include "haf_grasp/core/window_grid.hpp"
@@ -22,6 +24,23 @@
 namespace haf_grasp {
 namespace training {
 
+/// The paper's hard cases, each as a dedicated kind of training scene (hard_case_fraction of
+/// the scenes, the six drawn uniformly): a procedural bowl alone (its rim), a procedural box
+/// alone (windows over its edges), a flat object (book, pad, sheet) lying on the table, the
+/// `stacked` scene (a small object on a box), the `basket` scene (objects next to its wall),
+/// and a box wider than the gripper opens in both directions (negatives).
+enum class HardCase : std::uint8_t {
+  kNone = 0,
+  kBowlRim,
+  kBoxEdge,
+  kFlatOnTable,
+  kSmallOnBox,
+  kBasketWall,
+  kWiderThanOpening
+};
+constexpr int kHardCaseCount = 7;
+const char* toString(HardCase c);
+
 /// Share of each scene type among the generated scenes (normalised internally).
 struct SceneMix {
   double single = 0.15, pile = 0.35, packed = 0.2, basket = 0.15, stacked = 0.15;
@@ -37,9 +56,16 @@ struct JudgedDatasetParameters {
   int judged_per_roll = 6;         ///< windows judged per (scene, roll)
   double focused_fraction = 0.75;  ///< share of them drawn among "protruding" windows
   double protrusion = 0.02;  ///< [m] "protruding": centre higher than where both open fingers land
-  int views = 2;             ///< fused default views (0 and 1: both sides of the table)
-  int consistency_checks = 0;        ///< extra judgements, shifted along the closing axis (0 = off)
-  double consistency_shift = 0.006;  ///< [m] shift of those (+s, -s, +2s, ...)
+  int views = 2;             ///< fused views 0 .. views-1 of the camera setup
+  /// kRobotHead: the paper's two Kinects (views 0 and 1 on both sides of the table);
+  /// kSideView: the clutter-removal benchmark's camera (what `haf_sim bench` shows the methods).
+  sim::CameraSetup camera = sim::CameraSetup::kRobotHead;
+  /// Judgements per window (odd): the grasp itself and votes - 1 perturbed copies; the label
+  /// is the majority. 1 = judged once.
+  int votes = 1;
+  double vote_shift = 0.002;  ///< [m] perturbation of the centre, uniform in [-s, s] per axis
+  double vote_angle = 0.0524;  ///< [rad] (3 deg) of the roll and the approach tilt, uniform
+  double hard_case_fraction = 0.0;  ///< share of scenes that are one of the six HardCase scenes
   double search_half = 0.25;         ///< [m] windows inside [-h, h]^2 of the table
   WindowGridParameters grid;         ///< the detector's grid (1 cm cells, 14 x 14 windows)
   sim::GripperParameters gripper;    ///< the hand that executes the grasps (fully open)
@@ -52,8 +78,10 @@ struct JudgedDataset {
   Dataset data;                          ///< 14 x 14 heights per example, +1 / -1
   std::vector<std::uint8_t> scene_type;  ///< sim::SceneType per example
   std::vector<std::uint8_t> outcome;     ///< sim::GraspOutcome per example
-  std::vector<std::uint8_t>
-      consistent;  ///< 1: the shifted grasps ended the same way (success or not)
+  std::vector<std::uint8_t> consistent;     ///< 1: all votes agreed (unanimous)
+  std::vector<std::uint8_t> success_votes;  ///< successes among the window's votes
+  std::vector<std::uint8_t> hard_case;      ///< HardCase of the example's scene
+  int votes = 1;                            ///< judgements per window
   int scenes_ok = 0,
       scenes_failed = 0;       ///< scenes that could not be generated are skipped and counted
   double judge_seconds = 0.0;  ///< summed CPU time in the judge
@@ -76,7 +104,7 @@ std::vector<std::vector<Eigen::Vector3f>> sceneClouds(const sim::ObjectSet& proc
                                                       std::uint64_t seed, int first, int count);
 
 /// Seeded class balance: keeps every example of the smaller class and as many of the larger;
-/// with @p consistent_only, examples whose shifted grasps ended differently are left out.
+/// with @p consistent_only, examples whose votes were split are left out.
 JudgedDataset balanced(const JudgedDataset& in, std::uint64_t seed, bool consistent_only);
 
 /// How well the window determines the judge's label: for every test window, the nearest

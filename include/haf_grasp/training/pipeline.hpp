@@ -11,6 +11,7 @@
 #include "haf_grasp/training/feature_selection.hpp"
 #include "haf_grasp/training/first_model.hpp"
 #include "haf_grasp/training/judged_dataset.hpp"
+#include "haf_grasp/sim/scene.hpp"
 
 #include <cstdint>
 #include <iosfwd>
@@ -28,7 +29,13 @@ struct PipelineParameters {
   std::string mesh_dir;                ///< optional object folder (YCB); empty = procedural only
   int mesh_test_every = 4;      ///< every k-th mesh object (by name) is used for testing only
   std::string gripper_path;     ///< for the MANIFEST (the gripper itself is in train_data)
-  bool consistent_only = true;  ///< leave out windows whose shifted grasps disagree
+  /// Training windows whose perturbed votes are split (train_data.votes > 1): dropped, or kept
+  /// with each of their augmented copies drawn with probability split_weight (a weight in
+  /// expectation; libsvm has no per-example weights). The test split always has both: the
+  /// unanimous windows (test accuracy) and all of them (test_all).
+  enum class SplitVotes { kDrop, kDownWeight };
+  SplitVotes split_votes = SplitVotes::kDrop;
+  double split_weight = 0.25;
   AugmentParameters augment;
   CandidateParameters candidates;
   double max_correlation =
@@ -51,6 +58,12 @@ struct PipelineParameters {
   PrefilterParameters prefilter;
   int bench_rounds = 20;  ///< clutter-removal rounds per scene type; 0 = skip
   int bench_objects = 5;
+  /// Scene types of the clutter-removal benchmark, on the held-out objects (the test meshes
+  /// when mesh_dir is given, otherwise procedural objects of other seeds).
+  std::vector<sim::SceneType> bench_scenes{sim::SceneType::kPile, sim::SceneType::kPacked};
+  /// Detector profiles run as benchmark methods ("top" -> haf-top, "full" -> haf-full).
+  std::vector<std::string> bench_profiles{"top"};
+  bool bench_baselines = true;  ///< also the raw-heights SVM, highest and random
   int threads = 0;
   /// Reuse judged examples cached in the work folder (file name = fingerprint of every
   /// parameter that determines them); off for the shipped model's from-scratch run.
@@ -82,14 +95,50 @@ struct BenchScore {
   std::string scene, method;
   int attempts = 0, successes = 0, placed = 0, removed = 0;
   double gsr = 0, dr = 0;
+  double detect_ms = 0;  ///< mean detection time per attempt (wall)
+};
+
+/// What the judged examples of one split contain (for the report).
+struct DataSummary {
+  int scenes = 0, scenes_failed = 0, mesh_objects = 0;
+  int judged = 0, successes = 0, unanimous = 0, votes = 1;
+  int judge_calls = 0;  ///< judged grasps including the perturbed votes
+  double judge_seconds = 0;
+  std::vector<int> outcomes;                              ///< per sim::GraspOutcome (nominal)
+  std::vector<int> hard_case_windows, hard_case_successes;  ///< per HardCase
+  std::vector<int> scene_type_windows;                    ///< per sim::SceneType
+};
+
+/// Accuracy of the shipped model on a subset of the test split.
+struct SubsetScore {
+  std::string name;
+  int examples = 0, right = 0;
+};
+
+/// The selected features and what the selection did.
+struct SelectionSummary {
+  int selected = 0, shaf = 0;
+  double f_min = 0, f_max = 0;  ///< F-scores of the selected features
+  int decorrelated = -1;        ///< features that passed the redundancy filter (-1: off)
+  std::vector<Feature> top20;
+  std::vector<double> top20_f;
+  double gamma_factor = 0;  ///< gamma x features of the shipped SVM (Tables 3/4, 5.2)
 };
 
 struct PipelineReport {
+  PipelineParameters params;
+  std::string command_line;
+  DataSummary train_data, test_data;
   int train_examples_judged = 0, train_examples_balanced = 0, train_examples_augmented = 0;
-  int test_examples = 0, test_positives = 0;
+  int train_split_windows = 0;  ///< split-vote windows among the judged training windows
+  int test_examples = 0, test_positives = 0, test_all_examples = 0;
   int train_scenes = 0, test_scenes = 0, scenes_failed = 0;
   int candidates = 0;
-  ModelScore model, raw_heights, haf_only;
+  SelectionSummary selection;
+  ModelScore model, raw_heights, haf_only, haf_shaf_fixed;
+  std::vector<SubsetScore> by_scene_type;   ///< accuracy per scene type
+  std::vector<SubsetScore> by_outcome;      ///< negatives rejected, per failure outcome
+  std::vector<SubsetScore> by_hard_case;    ///< accuracy per hard case (test split)
   PrefilterReport prefilter;  ///< the detector's first stage (calibration_windows 0: none)
   int prefilter_scenes = 0;
   NeighbourAgreement neighbours;  ///< test windows against their nearest judged training window

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <sys/stat.h>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -29,8 +30,10 @@ const char* kUsage =
     "POSE.json] [--index I])\n"
     "  haf_sim bench  --scene TYPE --objects DIR|procedural --objects-per-scene N --rounds R "
     "--seed S\n"
-    "                 --method haf|random|highest|cmd:\"COMMAND\" [--method ...] [--model DIR "
-    "(default data/model)]\n"
+    "                 --method haf|haf-top|haf-full|random|highest|cmd:\"COMMAND\" [--method ...] "
+    "[--model DIR (default data/model)]\n"
+    "                 [--held-out-every K (mesh folders: only every K-th object by name, the "
+    "training pipeline's test objects for K = 4)]\n"
     "                 [--gripper YAML (default config/grippers/generic_8cm.yaml)]\n"
     "                 [--views 1|2 (default 1)] [--camera side|head (default side)] "
     "[--max-failures N (default 2)]\n"
@@ -205,6 +208,21 @@ int cmdJudge(const Args& a) {
   return 0;
 }
 
+// Every k-th object of a mesh folder (sorted by name, the (k-1)-th, (2k-1)-th, ...): the
+// training pipeline's held-out test objects (training::splitObjects) for k = mesh_test_every.
+ObjectSet heldOut(ObjectSet all, int every_kth) {
+  if (every_kth == 0) return all;
+  if (every_kth < 2) throw UsageError("--held-out-every must be >= 2");
+  if (all.models.empty()) throw UsageError("--held-out-every needs a mesh folder as --objects");
+  std::sort(all.models.begin(), all.models.end(),
+            [](const auto& x, const auto& y) { return x->name < y->name; });
+  ObjectSet out;
+  const auto k = static_cast<std::size_t>(every_kth);
+  for (std::size_t i = k - 1; i < all.models.size(); i += k)
+    out.models.push_back(all.models[i]);
+  return out;
+}
+
 int cmdBench(const Args& a) {
   BenchmarkParameters p;
   p.scene.type = sceneTypeFromString(a.get("scene"));
@@ -227,7 +245,8 @@ int cmdBench(const Args& a) {
   const std::string gripper_path =
       a.has("gripper") ? gripperPath(a.get("gripper")) : defaultGripper();
   const GraspJudge judge(loadGripper(gripper_path));
-  const ObjectSet objects = ObjectSet::fromSpec(a.get("objects"));
+  const ObjectSet objects =
+      heldOut(ObjectSet::fromSpec(a.get("objects")), static_cast<int>(a.number("held-out-every", 0)));
   if (a.methods.empty()) throw UsageError("missing --method");
   std::vector<std::shared_ptr<const GraspMethod>> methods;
   bool files = false;
@@ -239,16 +258,19 @@ int cmdBench(const Args& a) {
     } else if (m.rfind("cmd:", 0) == 0 && m.size() > 4) {
       methods.push_back(std::make_shared<CommandMethod>(m.substr(4), judge.gripper().max_opening));
       files = true;
-    } else if (m == "haf") {
+    } else if (m == "haf" || m == "haf-top" || m == "haf-full") {
+      // haf: the `top` profile under its old name; haf-top / haf-full: the detector profiles.
       try {
         methods.push_back(std::make_shared<HafMethod>(
-            a.get("model", std::string(HAF_SOURCE_DIR) + "/data/model")));
+            a.get("model", std::string(HAF_SOURCE_DIR) + "/data/model"), m,
+            m == "haf-full" ? "full" : "top"));
       } catch (const std::exception& e) {
         throw SimError(SimErrorCode::kDetector,
                        std::string("cannot load the HAF model: ") + e.what());
       }
     } else {
-      throw UsageError("unknown method '" + m + "' (haf, random, highest, cmd:\"COMMAND\")");
+      throw UsageError("unknown method '" + m +
+                       "' (haf, haf-top, haf-full, random, highest, cmd:\"COMMAND\")");
     }
   }
   if (files) makeDir(p.work_dir);
