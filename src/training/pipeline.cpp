@@ -155,7 +155,7 @@ PipelineParameters PipelineParameters::full() {
   p.bench_rounds = 30;
   p.bench_scenes = {sim::SceneType::kSingle, sim::SceneType::kPile, sim::SceneType::kPacked};
   p.bench_profiles = {"top", "full"};
-  p.bench_baselines = true;
+  p.bench_baselines = {"raw_heights_svm", "highest"};
   return p;
 }
 
@@ -487,10 +487,16 @@ std::vector<BenchScore> benchmark(const PipelineParameters& p, const Examples& e
   std::vector<std::shared_ptr<const sim::GraspMethod>> methods;
   for (const std::string& profile : p.bench_profiles)
     methods.push_back(std::make_shared<sim::HafMethod>(out_dir, "haf-" + profile, profile));
-  if (p.bench_baselines) {
-    methods.push_back(std::make_shared<sim::HafMethod>(work_dir + "/raw_heights", "raw_heights_svm"));
-    methods.push_back(std::make_shared<sim::HighestTopGrasp>(p.train_data.gripper.max_opening));
-    methods.push_back(std::make_shared<sim::RandomTopGrasp>(p.train_data.gripper.max_opening));
+  const double opening = p.train_data.gripper.max_opening;
+  for (const std::string& b : p.bench_baselines) {
+    if (b == "raw_heights_svm")
+      methods.push_back(std::make_shared<sim::HafMethod>(work_dir + "/raw_heights", b));
+    else if (b == "highest")
+      methods.push_back(std::make_shared<sim::HighestTopGrasp>(opening));
+    else if (b == "random")
+      methods.push_back(std::make_shared<sim::RandomTopGrasp>(opening));
+    else
+      throw std::runtime_error("benchmark: unknown baseline '" + b + "'");
   }
   const sim::ObjectSet& objects = e.mesh_test.models.empty() ? e.procedural : e.mesh_test;
   for (sim::SceneType type : p.bench_scenes) {

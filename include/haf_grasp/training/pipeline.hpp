@@ -63,7 +63,8 @@ struct PipelineParameters {
   std::vector<sim::SceneType> bench_scenes{sim::SceneType::kPile, sim::SceneType::kPacked};
   /// Detector profiles run as benchmark methods ("top" -> haf-top, "full" -> haf-full).
   std::vector<std::string> bench_profiles{"top"};
-  bool bench_baselines = true;  ///< also the raw-heights SVM, highest and random
+  /// Baseline methods beside them: "raw_heights_svm" (the Table 2 baseline), "highest", "random".
+  std::vector<std::string> bench_baselines{"raw_heights_svm", "highest", "random"};
   int threads = 0;
   /// Reuse judged examples cached in the work folder (file name = fingerprint of every
   /// parameter that determines them); off for the shipped model's from-scratch run.
