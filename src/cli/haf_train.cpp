@@ -16,6 +16,7 @@
 //                   [--votes N] (judgements per window, odd) [--split-votes drop|weight]
 //                   [--hard-cases PERCENT] (share of hard-case scenes)
 //                   [--camera side|head] [--views N] (the clouds of the judged scenes)
+//                   [--bench-model NAME=DIR ...] (other model folders in the same benchmark)
 //       the judge-labelled pipeline (src/training/pipeline.cpp): writes the model folder,
 //       MANIFEST.md and report.md with the paper's evaluations.
 //
@@ -192,6 +193,7 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   long seed = 1, train_scenes = -1, test_scenes = -1, bench_rounds = -1, threads = 0,
        prefilter_scenes = -1, votes = -1, hard = -1, views = -1;
   std::string split, camera;
+  std::vector<std::pair<std::string, std::string>> bench_models;
   for (ArgWalker w(args); !w.done(); w.next()) {
     auto value = [&w]() { return w.value(); };
     const std::string& a = w.flag();
@@ -241,6 +243,13 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
       camera = value();
     else if (a == "--views")
       views = parseInt(a, value(), 1, 2);
+    else if (a == "--bench-model") {
+      const std::string v = value();
+      const auto eq = v.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == v.size())
+        throw UsageError("--bench-model needs NAME=DIR (got '" + v + "')");
+      bench_models.emplace_back(v.substr(0, eq), v.substr(eq + 1));
+    }
     else
       throw UsageError("unknown option '" + a + "'");
   }
@@ -275,6 +284,7 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
     if (views > 0) d->views = static_cast<int>(views);
     if (!camera.empty()) d->camera = sim::cameraSetupFromString(camera);
   }
+  p.bench_models = bench_models;
   const PipelineReport r = runPipeline(p, out, work, command_line, std::cerr);
   std::cout << std::fixed << std::setprecision(4) << "test accuracy " << r.model.test.accuracy()
             << " (raw heights " << r.raw_heights.test.accuracy() << "), " << r.model.support_vectors

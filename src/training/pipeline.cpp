@@ -487,6 +487,8 @@ std::vector<BenchScore> benchmark(const PipelineParameters& p, const Examples& e
   std::vector<std::shared_ptr<const sim::GraspMethod>> methods;
   for (const std::string& profile : p.bench_profiles)
     methods.push_back(std::make_shared<sim::HafMethod>(out_dir, "haf-" + profile, profile));
+  for (const auto& m : p.bench_models)
+    methods.push_back(std::make_shared<sim::HafMethod>(m.second, m.first, "top"));
   const double opening = p.train_data.gripper.max_opening;
   for (const std::string& b : p.bench_baselines) {
     if (b == "raw_heights_svm")

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace haf_grasp {
@@ -65,6 +66,9 @@ struct PipelineParameters {
   std::vector<std::string> bench_profiles{"top"};
   /// Baseline methods beside them: "raw_heights_svm" (the Table 2 baseline), "highest", "random".
   std::vector<std::string> bench_baselines{"raw_heights_svm", "highest", "random"};
+  /// Other model folders run as `top`-profile methods in the same benchmark (name, folder),
+  /// e.g. the previously shipped model, to compare on the same held-out rounds.
+  std::vector<std::pair<std::string, std::string>> bench_models;
   int threads = 0;
   /// Reuse judged examples cached in the work folder (file name = fingerprint of every
   /// parameter that determines them); off for the shipped model's from-scratch run.
