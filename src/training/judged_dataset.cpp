@@ -155,39 +155,6 @@ sim::ObjectSet sceneObjects(SceneDraw& sd, const sim::ObjectSet& procedural,
   return sd.use_meshes ? *meshes : procedural;
 }
 
-// The grasp moved by up to +-shift per axis and turned by up to +-angle about the vertical
-// (roll) and about a random horizontal axis (tilt of the approach).
-Grasp perturbed(const Grasp& g, double shift, double angle, sim::Rng& rng) {
-  Grasp out = g;
-  out.center += Eigen::Vector3d(rng.uniform(-shift, shift), rng.uniform(-shift, shift),
-                                rng.uniform(-shift, shift));
-  const double axis_angle = rng.uniform(0.0, 2.0 * kPi);
-  const Eigen::Matrix3d r =
-      (Eigen::AngleAxisd(rng.uniform(-angle, angle), Eigen::Vector3d::UnitZ()) *
-       Eigen::AngleAxisd(rng.uniform(-angle, angle),
-                         Eigen::Vector3d(std::cos(axis_angle), std::sin(axis_angle), 0.0)))
-          .toRotationMatrix();
-  out.approach = r * g.approach;
-  out.closing = r * g.closing;
-  return out;
-}
-
-// The grasp and votes - 1 perturbed copies through the judge: the first one's outcome and the
-// number of successes.
-struct Votes {
-  sim::GraspOutcome nominal;
-  int successes;
-};
-Votes judgeVotes(const sim::Scene& scene, const Grasp& g, const JudgedDatasetParameters& p,
-                 const sim::GraspJudge& judge, sim::Rng& rng) {
-  Votes v{judge.judge(scene, g).outcome, 0};
-  v.successes = v.nominal == sim::GraspOutcome::kSuccess;
-  for (int j = 1; j < p.votes; ++j)
-    v.successes += judge.judge(scene, perturbed(g, p.vote_shift, p.vote_angle, rng)).outcome ==
-                   sim::GraspOutcome::kSuccess;
-  return v;
-}
-
 JudgedDataset oneScene(const sim::ObjectSet& objects, sim::SceneType type, HardCase hard,
                        std::uint64_t scene_seed, const JudgedDatasetParameters& p,
                        const sim::GraspJudge& judge, const sim::DepthSensor& sensor,
@@ -259,16 +226,16 @@ JudgedDataset oneScene(const sim::ObjectSet& objects, sim::SceneType type, HardC
       g.roll = h.roll;
       g.opening_width = p.gripper.max_opening;
       const auto t0 = std::chrono::steady_clock::now();
-      const Votes v = judgeVotes(scene, g, p, judge, rng);
+      const VoteResult v = judgeWithVotes(scene, g, p, judge, rng);
       out.judge_seconds +=
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       for (int r = 0; r < w; ++r)
         for (int c = 0; c < w; ++c)
           out.data.heights.push_back(grid.heights(win.row0 + r, win.col0 + c));
-      out.data.labels.push_back(2 * v.successes > p.votes ? 1 : -1);
+      out.data.labels.push_back(v.label());
       out.scene_type.push_back(static_cast<std::uint8_t>(type));
       out.outcome.push_back(static_cast<std::uint8_t>(v.nominal));
-      out.consistent.push_back(v.successes == 0 || v.successes == p.votes ? 1 : 0);
+      out.consistent.push_back(v.unanimous() ? 1 : 0);
       out.success_votes.push_back(static_cast<std::uint8_t>(v.successes));
       out.hard_case.push_back(static_cast<std::uint8_t>(hard));
     }
@@ -277,6 +244,34 @@ JudgedDataset oneScene(const sim::ObjectSet& objects, sim::SceneType type, HardC
 }
 
 }  // namespace
+
+Grasp perturbed(const Grasp& g, double shift, double angle, sim::Rng& rng) {
+  Grasp out = g;
+  out.center += Eigen::Vector3d(rng.uniform(-shift, shift), rng.uniform(-shift, shift),
+                                rng.uniform(-shift, shift));
+  const double axis_angle = rng.uniform(0.0, 2.0 * kPi);
+  const Eigen::Matrix3d r =
+      (Eigen::AngleAxisd(rng.uniform(-angle, angle), Eigen::Vector3d::UnitZ()) *
+       Eigen::AngleAxisd(rng.uniform(-angle, angle),
+                         Eigen::Vector3d(std::cos(axis_angle), std::sin(axis_angle), 0.0)))
+          .toRotationMatrix();
+  out.approach = r * g.approach;
+  out.closing = r * g.closing;
+  return out;
+}
+
+VoteResult judgeWithVotes(const sim::Scene& scene, const Grasp& g,
+                          const JudgedDatasetParameters& p, const sim::GraspJudge& judge,
+                          sim::Rng& rng) {
+  VoteResult v;
+  v.votes = p.votes;
+  v.nominal = judge.judge(scene, g).outcome;
+  v.successes = v.nominal == sim::GraspOutcome::kSuccess;
+  for (int j = 1; j < p.votes; ++j)
+    v.successes += judge.judge(scene, perturbed(g, p.vote_shift, p.vote_angle, rng)).outcome ==
+                   sim::GraspOutcome::kSuccess;
+  return v;
+}
 
 const char* toString(HardCase c) {
   static const char* names[] = {"none",       "bowl rim",    "box edge",

@@ -224,6 +224,64 @@ TEST(JudgedDataset, DeterministicAndThreadIndependent) {
   }
 }
 
+TEST(JudgedDataset, VotesAreTheMajorityOfPerturbedJudgements) {
+  // A 5 x 8 x 6 cm box standing at (0.1, 0.05); closing along x across its 5 cm side, centre
+  // 2 cm below its top. Opened to 7 cm (1 cm clearance per side), +-2 mm and +-3 deg cannot
+  // bring a finger onto the box (3 deg turns a finger at 3.5 cm by 1.8 mm): all 9 votes lift
+  // it. Opened to 5.2 cm (1 mm per side) the grasp as given still lifts it, but shifts of up to
+  // 2 mm put a finger on the top in about half the copies: split votes.
+  sim::Scene scene;
+  sim::SceneObject box;
+  box.model = std::make_shared<const sim::ObjectModel>(
+      sim::makeBoxModel("box", Eigen::Vector3d(0.025, 0.04, 0.03), 0.15));
+  box.pose.translation() = Eigen::Vector3d(0.1, 0.05, 0.03);
+  scene.objects.push_back(box);
+  JudgedDatasetParameters p;
+  p.votes = 9;
+  const sim::GraspJudge judge(p.gripper, p.judge);
+  Grasp g;
+  g.center = Eigen::Vector3d(0.1, 0.05, 0.04);
+  g.closing = Eigen::Vector3d(1, 0, 0);
+  g.opening_width = 0.07;
+  sim::Rng rng(5);
+  const VoteResult clear = judgeWithVotes(scene, g, p, judge, rng);
+  EXPECT_EQ(clear.nominal, sim::GraspOutcome::kSuccess);
+  EXPECT_EQ(clear.successes, 9);
+  EXPECT_TRUE(clear.unanimous());
+  EXPECT_EQ(clear.label(), 1);
+  g.opening_width = 0.052;
+  const VoteResult marginal = judgeWithVotes(scene, g, p, judge, rng);
+  EXPECT_EQ(marginal.nominal, sim::GraspOutcome::kSuccess);
+  EXPECT_GT(marginal.successes, 0);
+  EXPECT_LT(marginal.successes, 9);
+  EXPECT_FALSE(marginal.unanimous());
+  EXPECT_EQ(marginal.label(), marginal.successes >= 5 ? 1 : -1);
+  // The majority rule by hand.
+  EXPECT_EQ((VoteResult{sim::GraspOutcome::kSuccess, 1, 3}).label(), -1);
+  EXPECT_EQ((VoteResult{sim::GraspOutcome::kEmpty, 2, 3}).label(), 1);
+  EXPECT_TRUE((VoteResult{sim::GraspOutcome::kEmpty, 0, 3}).unanimous());
+}
+
+TEST(JudgedDataset, PerturbationsStayWithinTheirBounds) {
+  Grasp g;
+  g.center = Eigen::Vector3d(0.1, 0.2, 0.3);
+  g.approach = Eigen::Vector3d(0, 0, -1);
+  g.closing = Eigen::Vector3d(1, 0, 0);
+  sim::Rng rng(9);
+  double max_shift = 0, max_angle = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Grasp q = perturbed(g, 0.002, 0.0524, rng);
+    max_shift = std::max(max_shift, (q.center - g.center).cwiseAbs().maxCoeff());
+    max_angle = std::max(max_angle, std::acos(std::clamp(q.approach.dot(g.approach), -1.0, 1.0)));
+    EXPECT_NEAR(q.approach.dot(q.closing), 0.0, 1e-12);
+    EXPECT_NEAR(q.closing.norm(), 1.0, 1e-12);
+  }
+  EXPECT_LE(max_shift, 0.002);
+  EXPECT_GT(max_shift, 0.0019);  // the whole range is used
+  EXPECT_LE(max_angle, 0.0524 + 1e-9);  // tilt of the approach
+  EXPECT_GT(max_angle, 0.05);
+}
+
 TEST(JudgedDataset, EvenOrZeroVotesAreRefused) {
   JudgedDatasetParameters p;
   p.scenes = 1;

@@ -88,6 +88,24 @@ struct JudgedDataset {
   void append(const JudgedDataset& other);
 };
 
+/// A window's votes: the grasp as given and votes - 1 perturbed copies.
+struct VoteResult {
+  sim::GraspOutcome nominal = sim::GraspOutcome::kEmpty;  ///< outcome of the grasp as given
+  int successes = 0, votes = 1;
+  int label() const { return 2 * successes > votes ? 1 : -1; }  ///< the majority
+  bool unanimous() const { return successes == 0 || successes == votes; }
+};
+
+/// @p g moved uniformly by up to +-@p shift per axis, its closing axis turned by up to
+/// +-@p angle about the vertical and its approach tilted by up to +-@p angle about a random
+/// horizontal axis (approach and closing turned together, so they stay perpendicular).
+Grasp perturbed(const Grasp& g, double shift, double angle, sim::Rng& rng);
+
+/// Judges @p g and params.votes - 1 perturbed copies (vote_shift, vote_angle) on @p scene.
+VoteResult judgeWithVotes(const sim::Scene& scene, const Grasp& g,
+                          const JudgedDatasetParameters& params, const sim::GraspJudge& judge,
+                          sim::Rng& rng);
+
 /// Scene s uses seed mix(seed, s). Objects come from @p procedural, or from @p meshes for a
 /// mesh_fraction share of the scenes when @p meshes is non-null and non-empty.
 /// @p progress (optional) is called after each scene with (done, total), never concurrently.
