@@ -168,8 +168,10 @@ PipelineParameters PipelineParameters::quick() {
   p.train_data.mesh_fraction = 0.4;
   p.train_data.votes = 3;
   p.train_data.hard_case_fraction = 0.3;
-  p.train_data.camera = sim::CameraSetup::kSideView;
-  p.train_data.views = 1;
+  // The two fused head views (not full's single side view): at this size one occluded view
+  // leaves too few test windows (seed 3: 29 test windows, 58.6 %; two views: 62, 77.4 %).
+  p.train_data.camera = sim::CameraSetup::kRobotHead;
+  p.train_data.views = 2;
   p.test_data = p.train_data;
   p.test_data.scenes = 16;
   p.candidates.count = 70000;
