@@ -249,8 +249,7 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
       if (eq == std::string::npos || eq == 0 || eq + 1 == v.size())
         throw UsageError("--bench-model needs NAME=DIR (got '" + v + "')");
       bench_models.emplace_back(v.substr(0, eq), v.substr(eq + 1));
-    }
-    else
+    } else
       throw UsageError("unknown option '" + a + "'");
   }
   if (out.empty()) throw UsageError("--out DIR is required");

@@ -11,7 +11,8 @@ HafMethod::HafMethod(const std::string& model_dir, std::string name, const std::
     : name_(std::move(name)) {
   if (profile != "top" && profile != "full")
     throw std::invalid_argument("HafMethod: unknown profile '" + profile + "' (top, full)");
-  DetectorParameters params = profile == "full" ? DetectorParameters::full() : DetectorParameters::top();
+  DetectorParameters params =
+      profile == "full" ? DetectorParameters::full() : DetectorParameters::top();
   params.threads = 1;
   detector_ = std::make_unique<GraspDetector>(GraspDetector::fromModelDir(model_dir, params));
 }

@@ -183,7 +183,8 @@ CacheLoad loadExampleCache(const std::string& path, std::uint64_t fingerprint, J
   d.judge_seconds = doubleOf(getUint(b, 48, 8));
   std::size_t at = kHeaderBytes;
   d.data.heights.resize(n * w * w);
-  for (float& h : d.data.heights) h = floatOf(static_cast<std::uint32_t>(getUint(b, at, 4))), at += 4;
+  for (float& h : d.data.heights)
+    h = floatOf(static_cast<std::uint32_t>(getUint(b, at, 4))), at += 4;
   d.data.labels.resize(n);
   for (int& l : d.data.labels)
     l = static_cast<std::int32_t>(static_cast<std::uint32_t>(getUint(b, at, 4))), at += 4;

@@ -169,8 +169,7 @@ JudgedDataset oneScene(const sim::ObjectSet& objects, sim::SceneType type, HardC
   }
   out.scenes_ok = 1;
   double zmax = 0.0;
-  const std::vector<Eigen::Vector3f> pts =
-      fusedCloud(scene, scene_seed, p, sensor, zmax);
+  const std::vector<Eigen::Vector3f> pts = fusedCloud(scene, scene_seed, p, sensor, zmax);
   if (pts.empty()) return out;
   SearchArea area;
   area.size = Eigen::Vector2d::Constant(2.0 * p.search_half);
@@ -260,9 +259,8 @@ Grasp perturbed(const Grasp& g, double shift, double angle, sim::Rng& rng) {
   return out;
 }
 
-VoteResult judgeWithVotes(const sim::Scene& scene, const Grasp& g,
-                          const JudgedDatasetParameters& p, const sim::GraspJudge& judge,
-                          sim::Rng& rng) {
+VoteResult judgeWithVotes(const sim::Scene& scene, const Grasp& g, const JudgedDatasetParameters& p,
+                          const sim::GraspJudge& judge, sim::Rng& rng) {
   VoteResult v;
   v.votes = p.votes;
   v.nominal = judge.judge(scene, g).outcome;
@@ -274,9 +272,13 @@ VoteResult judgeWithVotes(const sim::Scene& scene, const Grasp& g,
 }
 
 const char* toString(HardCase c) {
-  static const char* names[] = {"none",       "bowl rim",    "box edge",
-                                "flat object on the table", "small object on a box",
-                                "next to a basket wall", "wider than the opening"};
+  static const char* names[] = {"none",
+                                "bowl rim",
+                                "box edge",
+                                "flat object on the table",
+                                "small object on a box",
+                                "next to a basket wall",
+                                "wider than the opening"};
   const int i = static_cast<int>(c);
   return i >= 0 && i < kHardCaseCount ? names[i] : "?";
 }
@@ -355,8 +357,7 @@ std::vector<std::vector<Eigen::Vector3f>> sceneClouds(const sim::ObjectSet& proc
       sim::Scene scene;
       if (!makeScene(objects, sd.type, sd.seed, p, sd.rng, scene)) continue;
       double zmax = 0.0;
-      clouds[static_cast<std::size_t>(k)] =
-          fusedCloud(scene, sd.seed, p, sensor, zmax);
+      clouds[static_cast<std::size_t>(k)] = fusedCloud(scene, sd.seed, p, sensor, zmax);
     }
   };
   const int threads = p.threads > 0

@@ -313,8 +313,7 @@ struct Selection {
 // Redundancy removal among the best-scored candidates (on a subsample of the training rows),
 // at most max_shaf_fraction SHAF; `needed` features in that order.
 std::vector<int> orderedFeatures(const PipelineParameters& p, const Dataset& train,
-                                 const Selection& s, int needed, bool haf_only,
-                                 int* decorrelated) {
+                                 const Selection& s, int needed, bool haf_only, int* decorrelated) {
   const int window = p.candidates.window;
   std::vector<int> pool;
   for (int i : topK(s.f, static_cast<int>(s.f.size()))) {
@@ -446,9 +445,9 @@ void evaluateTables(const PipelineParameters& p, const Splits& sp, const Selecti
   }
   // Section 5.2: HAF only against HAF + SHAF, same size and SVM settings.
   log << "haf_train: HAF only (section 5.2)\n" << std::flush;
-  rep.haf_only = trainAndTest("HAF only", sp.train, sp.test.data,
-                              subset(sel.cand, sel.haf_only, window), fixed_tp,
-                              work_dir + "/haf_only", sp.source);
+  rep.haf_only =
+      trainAndTest("HAF only", sp.train, sp.test.data, subset(sel.cand, sel.haf_only, window),
+                   fixed_tp, work_dir + "/haf_only", sp.source);
   rep.haf_shaf_fixed = trainAndTest("HAF+SHAF", sp.train, sp.test.data, selected, fixed_tp,
                                     work_dir + "/haf_shaf", sp.source);
 }
@@ -504,8 +503,8 @@ std::vector<BenchScore> benchmark(const PipelineParameters& p, const Examples& e
   }
   const sim::ObjectSet& objects = e.mesh_test.models.empty() ? e.procedural : e.mesh_test;
   for (sim::SceneType type : p.bench_scenes) {
-    log << "haf_train: clutter-removal benchmark, " << sim::toString(type) << ", "
-        << p.bench_rounds << " rounds\n"
+    log << "haf_train: clutter-removal benchmark, " << sim::toString(type) << ", " << p.bench_rounds
+        << " rounds\n"
         << std::flush;
     sim::BenchmarkParameters bp;
     bp.scene.type = type;
@@ -566,8 +565,8 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
 
   // 5-6. The shipped model and the detector's first stage.
   log << "haf_train: training the model (" << sel.best.size() << " features)\n" << std::flush;
-  rep.model = trainAndTest("HAF+SHAF (shipped)", sp.train, sp.test.data, selected, p.train,
-                           out_dir, sp.source, &sp.test_all.data);
+  rep.model = trainAndTest("HAF+SHAF (shipped)", sp.train, sp.test.data, selected, p.train, out_dir,
+                           sp.source, &sp.test_all.data);
   rep.selection = summariseSelection(sel, rep.model);
   if (p.prefilter_scenes > 0) {
     log << "haf_train: the detector's first stage (prefilter.svm) on " << p.prefilter_scenes

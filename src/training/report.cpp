@@ -155,8 +155,9 @@ void writeLabels(std::ostream& md, const PipelineReport& rep) {
      << " training, " << rep.test_data.unanimous << " of " << rep.test_data.judged
      << " test windows. Clouds: " << d.views << " view(s) of the `"
      << (d.camera == sim::CameraSetup::kSideView ? "side" : "head") << "` camera setup.\n\n"
-     << "Scenes that failed to settle: " << rep.scenes_failed << ". Judged grasps (with votes): "
-     << rep.train_data.judge_calls + rep.test_data.judge_calls << ", judge CPU time "
+     << "Scenes that failed to settle: " << rep.scenes_failed
+     << ". Judged grasps (with votes): " << rep.train_data.judge_calls + rep.test_data.judge_calls
+     << ", judge CPU time "
      << fixed((rep.train_data.judge_seconds + rep.test_data.judge_seconds) / 60.0, 1)
      << " min.\n\nOutcomes of the judged training grasps (unperturbed):";
   for (int o = 0; o < 4; ++o)
@@ -164,7 +165,8 @@ void writeLabels(std::ostream& md, const PipelineReport& rep) {
        << (o < 3 ? "," : ".");
   md << " Windows per scene type (training):";
   for (int t = 0; t < 5; ++t)
-    md << " " << kSceneNames[t] << " " << rep.train_data.scene_type_windows[static_cast<std::size_t>(t)];
+    md << " " << kSceneNames[t] << " "
+       << rep.train_data.scene_type_windows[static_cast<std::size_t>(t)];
   md << ".\n\n";
 }
 
@@ -199,8 +201,7 @@ void writeData(std::ostream& md, const PipelineReport& rep) {
                             : " + " + std::to_string(rep.test_data.mesh_objects) + " other meshes")
      << " |\n"
      << "| judged windows | " << rep.train_data.judged << " (" << rep.train_data.successes
-     << " success) | " << rep.test_data.judged << " (" << rep.test_data.successes
-     << " success) |\n"
+     << " success) | " << rep.test_data.judged << " (" << rep.test_data.successes << " success) |\n"
      << "| judged grasps (windows × votes) | " << rep.train_data.judge_calls << " | "
      << rep.test_data.judge_calls << " |\n"
      << "| balanced | " << rep.train_examples_balanced << " | " << rep.test_examples
@@ -239,10 +240,12 @@ void writeModel(std::ostream& md, const PipelineReport& rep) {
        << pct(rep.prefilter.rejected) << " of all |\n";
   md << "\nTest accuracy by scene type:";
   for (const SubsetScore& t : rep.by_scene_type)
-    if (t.examples) md << " " << t.name << " " << ratio(t.right, t.examples) << " (" << t.examples << ")";
+    if (t.examples)
+      md << " " << t.name << " " << ratio(t.right, t.examples) << " (" << t.examples << ")";
   md << ". Recall of negatives by outcome:";
   for (const SubsetScore& t : rep.by_outcome)
-    if (t.examples) md << " " << t.name << " " << ratio(t.right, t.examples) << " (" << t.examples << ")";
+    if (t.examples)
+      md << " " << t.name << " " << ratio(t.right, t.examples) << " (" << t.examples << ")";
   md << ".\n\n";
 }
 
@@ -340,12 +343,12 @@ void writeBench(std::ostream& md, const PipelineReport& rep) {
   if (rep.bench.empty()) return;
   const PipelineParameters& p = rep.params;
   md << "\n## End to end: clutter removal (" << p.bench_objects << " "
-     << (p.mesh_dir.empty() ? "procedural objects of other seeds"
-                            : "held-out test meshes (" + std::to_string(rep.test_data.mesh_objects) +
-                                  ", never in training)")
+     << (p.mesh_dir.empty()
+             ? "procedural objects of other seeds"
+             : "held-out test meshes (" + std::to_string(rep.test_data.mesh_objects) +
+                   ", never in training)")
      << " per round, single: 1, " << p.bench_rounds << " rounds per scene type, seed "
-     << p.seed + 7000001 << ", gripper " << p.train_data.gripper.name
-     << ", one side view)\n\n"
+     << p.seed + 7000001 << ", gripper " << p.train_data.gripper.name << ", one side view)\n\n"
      << "| scene | method | GSR (successes / attempts) | DR (removed / placed) | detection "
         "|\n|---|---|---|---|---|\n";
   for (const auto& b : rep.bench)

@@ -349,9 +349,11 @@ TEST(SimBench, BothDetectorProfilesAreMethods) {
   EXPECT_EQ(HafMethod(model, "haf-full", "full").name(), "haf-full");
   EXPECT_THROW(HafMethod(model, "x", "sideways"), std::invalid_argument);
   const std::string out = tempDir("bench_profiles");
-  const CliRun r = run("bench --scene single --objects procedural:box --objects-per-scene 1 "
-                       "--rounds 1 --seed 3 --method haf --method haf-top --method haf-full "
-                       "--out " + out);
+  const CliRun r =
+      run("bench --scene single --objects procedural:box --objects-per-scene 1 "
+          "--rounds 1 --seed 3 --method haf --method haf-top --method haf-full "
+          "--out " +
+          out);
   ASSERT_EQ(r.status, 0) << r.output;
   std::ifstream in(out + "/results.json");
   const nlohmann::json j = nlohmann::json::parse(in);
@@ -366,8 +368,10 @@ TEST(SimBench, BothDetectorProfilesAreMethods) {
 
 TEST(SimCli, HeldOutEveryKeepsEveryKthMesh) {
   const std::string out = tempDir("bench_held_out");
-  CliRun r = run("bench --scene single --objects procedural --rounds 1 --held-out-every 4 "
-                 "--method highest --out " + out);
+  CliRun r =
+      run("bench --scene single --objects procedural --rounds 1 --held-out-every 4 "
+          "--method highest --out " +
+          out);
   EXPECT_EQ(r.status, 2) << r.output;  // needs a mesh folder
   EXPECT_NE(r.output.find("mesh folder"), std::string::npos) << r.output;
 }

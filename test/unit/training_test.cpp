@@ -277,7 +277,7 @@ TEST(JudgedDataset, PerturbationsStayWithinTheirBounds) {
     EXPECT_NEAR(q.closing.norm(), 1.0, 1e-12);
   }
   EXPECT_LE(max_shift, 0.002);
-  EXPECT_GT(max_shift, 0.0019);  // the whole range is used
+  EXPECT_GT(max_shift, 0.0019);         // the whole range is used
   EXPECT_LE(max_angle, 0.0524 + 1e-9);  // tilt of the approach
   EXPECT_GT(max_angle, 0.05);
 }

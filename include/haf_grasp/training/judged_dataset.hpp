@@ -63,21 +63,21 @@ struct JudgedDatasetParameters {
   /// Judgements per window (odd): the grasp itself and votes - 1 perturbed copies; the label
   /// is the majority. 1 = judged once.
   int votes = 1;
-  double vote_shift = 0.002;  ///< [m] perturbation of the centre, uniform in [-s, s] per axis
-  double vote_angle = 0.0524;  ///< [rad] (3 deg) of the roll and the approach tilt, uniform
+  double vote_shift = 0.002;        ///< [m] perturbation of the centre, uniform in [-s, s] per axis
+  double vote_angle = 0.0524;       ///< [rad] (3 deg) of the roll and the approach tilt, uniform
   double hard_case_fraction = 0.0;  ///< share of scenes that are one of the six HardCase scenes
-  double search_half = 0.25;         ///< [m] windows inside [-h, h]^2 of the table
-  WindowGridParameters grid;         ///< the detector's grid (1 cm cells, 14 x 14 windows)
-  sim::GripperParameters gripper;    ///< the hand that executes the grasps (fully open)
+  double search_half = 0.25;        ///< [m] windows inside [-h, h]^2 of the table
+  WindowGridParameters grid;        ///< the detector's grid (1 cm cells, 14 x 14 windows)
+  sim::GripperParameters gripper;   ///< the hand that executes the grasps (fully open)
   sim::JudgeParameters judge;
   int threads = 0;  ///< 0 = hardware concurrency; the result does not depend on it
 };
 
 /// Judge labels with what happened, for the report.
 struct JudgedDataset {
-  Dataset data;                          ///< 14 x 14 heights per example, +1 / -1
-  std::vector<std::uint8_t> scene_type;  ///< sim::SceneType per example
-  std::vector<std::uint8_t> outcome;     ///< sim::GraspOutcome per example
+  Dataset data;                             ///< 14 x 14 heights per example, +1 / -1
+  std::vector<std::uint8_t> scene_type;     ///< sim::SceneType per example
+  std::vector<std::uint8_t> outcome;        ///< sim::GraspOutcome per example
   std::vector<std::uint8_t> consistent;     ///< 1: all votes agreed (unanimous)
   std::vector<std::uint8_t> success_votes;  ///< successes among the window's votes
   std::vector<std::uint8_t> hard_case;      ///< HardCase of the example's scene

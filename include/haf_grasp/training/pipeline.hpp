@@ -7,11 +7,11 @@
 //      (Table 5 / Figure 11), HAF vs HAF+SHAF (section 5.2), clutter-removal benchmark.
 #pragma once
 
+#include "haf_grasp/sim/scene.hpp"
 #include "haf_grasp/training/augmentation.hpp"
 #include "haf_grasp/training/feature_selection.hpp"
 #include "haf_grasp/training/first_model.hpp"
 #include "haf_grasp/training/judged_dataset.hpp"
-#include "haf_grasp/sim/scene.hpp"
 
 #include <cstdint>
 #include <iosfwd>
@@ -28,8 +28,8 @@ struct PipelineParameters {
   JudgedDatasetParameters train_data;  ///< training scenes (seeds derived from seed)
   JudgedDatasetParameters test_data;   ///< test scenes (seeds derived from seed + 1000003)
   std::string mesh_dir;                ///< optional object folder (YCB); empty = procedural only
-  int mesh_test_every = 4;      ///< every k-th mesh object (by name) is used for testing only
-  std::string gripper_path;     ///< for the MANIFEST (the gripper itself is in train_data)
+  int mesh_test_every = 4;   ///< every k-th mesh object (by name) is used for testing only
+  std::string gripper_path;  ///< for the MANIFEST (the gripper itself is in train_data)
   /// Training windows whose perturbed votes are split (train_data.votes > 1): dropped, or kept
   /// with each of their augmented copies drawn with probability split_weight (a weight in
   /// expectation; libsvm has no per-example weights). The test split always has both: the
@@ -109,9 +109,9 @@ struct DataSummary {
   int judged = 0, successes = 0, unanimous = 0, votes = 1;
   int judge_calls = 0;  ///< judged grasps including the perturbed votes
   double judge_seconds = 0;
-  std::vector<int> outcomes;                              ///< per sim::GraspOutcome (nominal)
+  std::vector<int> outcomes;                                ///< per sim::GraspOutcome (nominal)
   std::vector<int> hard_case_windows, hard_case_successes;  ///< per HardCase
-  std::vector<int> scene_type_windows;                    ///< per sim::SceneType
+  std::vector<int> scene_type_windows;                      ///< per sim::SceneType
 };
 
 /// Accuracy of the shipped model on a subset of the test split.
@@ -141,9 +141,9 @@ struct PipelineReport {
   int candidates = 0;
   SelectionSummary selection;
   ModelScore model, raw_heights, haf_only, haf_shaf_fixed;
-  std::vector<SubsetScore> by_scene_type;   ///< accuracy per scene type
-  std::vector<SubsetScore> by_outcome;      ///< negatives rejected, per failure outcome
-  std::vector<SubsetScore> by_hard_case;    ///< accuracy per hard case (test split)
+  std::vector<SubsetScore> by_scene_type;  ///< accuracy per scene type
+  std::vector<SubsetScore> by_outcome;     ///< negatives rejected, per failure outcome
+  std::vector<SubsetScore> by_hard_case;   ///< accuracy per hard case (test split)
   PrefilterReport prefilter;  ///< the detector's first stage (calibration_windows 0: none)
   int prefilter_scenes = 0;
   NeighbourAgreement neighbours;  ///< test windows against their nearest judged training window

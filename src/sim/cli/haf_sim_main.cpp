@@ -218,8 +218,7 @@ ObjectSet heldOut(ObjectSet all, int every_kth) {
             [](const auto& x, const auto& y) { return x->name < y->name; });
   ObjectSet out;
   const auto k = static_cast<std::size_t>(every_kth);
-  for (std::size_t i = k - 1; i < all.models.size(); i += k)
-    out.models.push_back(all.models[i]);
+  for (std::size_t i = k - 1; i < all.models.size(); i += k) out.models.push_back(all.models[i]);
   return out;
 }
 
@@ -245,8 +244,8 @@ int cmdBench(const Args& a) {
   const std::string gripper_path =
       a.has("gripper") ? gripperPath(a.get("gripper")) : defaultGripper();
   const GraspJudge judge(loadGripper(gripper_path));
-  const ObjectSet objects =
-      heldOut(ObjectSet::fromSpec(a.get("objects")), static_cast<int>(a.number("held-out-every", 0)));
+  const ObjectSet objects = heldOut(ObjectSet::fromSpec(a.get("objects")),
+                                    static_cast<int>(a.number("held-out-every", 0)));
   if (a.methods.empty()) throw UsageError("missing --method");
   std::vector<std::shared_ptr<const GraspMethod>> methods;
   bool files = false;
@@ -261,9 +260,9 @@ int cmdBench(const Args& a) {
     } else if (m == "haf" || m == "haf-top" || m == "haf-full") {
       // haf: the `top` profile under its old name; haf-top / haf-full: the detector profiles.
       try {
-        methods.push_back(std::make_shared<HafMethod>(
-            a.get("model", std::string(HAF_SOURCE_DIR) + "/data/model"), m,
-            m == "haf-full" ? "full" : "top"));
+        methods.push_back(
+            std::make_shared<HafMethod>(a.get("model", std::string(HAF_SOURCE_DIR) + "/data/model"),
+                                        m, m == "haf-full" ? "full" : "top"));
       } catch (const std::exception& e) {
         throw SimError(SimErrorCode::kDetector,
                        std::string("cannot load the HAF model: ") + e.what());
