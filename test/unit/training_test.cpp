@@ -202,7 +202,7 @@ TEST(JudgedDataset, DeterministicAndThreadIndependent) {
   p.scenes = 3;
   p.rolls_per_scene = 1;
   p.judged_per_roll = 3;
-  p.consistency_checks = 2;
+  p.votes = 3;
   p.threads = 1;
   const sim::ObjectSet objects = sim::ObjectSet::fromSpec("procedural:box,cylinder");
   const JudgedDataset a = generateJudgedDataset(objects, nullptr, p, 5);
@@ -213,10 +213,123 @@ TEST(JudgedDataset, DeterministicAndThreadIndependent) {
   EXPECT_EQ(a.data.heights, b.data.heights);
   EXPECT_EQ(a.outcome, b.outcome);
   EXPECT_EQ(a.consistent, b.consistent);
+  EXPECT_EQ(a.success_votes, b.success_votes);
   ASSERT_EQ(a.data.heights.size(), a.data.size() * 196);
-  for (std::size_t i = 0; i < a.data.size(); ++i)
-    EXPECT_EQ(a.data.labels[i] > 0,
-              a.outcome[i] == static_cast<std::uint8_t>(sim::GraspOutcome::kSuccess));
+  ASSERT_EQ(a.success_votes.size(), a.data.size());
+  EXPECT_EQ(a.votes, 3);
+  // Majority of 3 votes; unanimous = 0 or 3 successes.
+  for (std::size_t i = 0; i < a.data.size(); ++i) {
+    EXPECT_EQ(a.data.labels[i] > 0, a.success_votes[i] >= 2) << i;
+    EXPECT_EQ(a.consistent[i] == 1, a.success_votes[i] == 0 || a.success_votes[i] == 3) << i;
+  }
+}
+
+TEST(JudgedDataset, VotesAreTheMajorityOfPerturbedJudgements) {
+  // A 5 x 8 x 6 cm box standing at (0.1, 0.05); closing along x across its 5 cm side, centre
+  // 2 cm below its top. Opened to 7 cm (1 cm clearance per side), +-2 mm and +-3 deg cannot
+  // bring a finger onto the box (3 deg turns a finger at 3.5 cm by 1.8 mm): all 9 votes lift
+  // it. Opened to 5.2 cm (1 mm per side) the grasp as given still lifts it, but shifts of up to
+  // 2 mm put a finger on the top in about half the copies: split votes.
+  sim::Scene scene;
+  sim::SceneObject box;
+  box.model = std::make_shared<const sim::ObjectModel>(
+      sim::makeBoxModel("box", Eigen::Vector3d(0.025, 0.04, 0.03), 0.15));
+  box.pose.translation() = Eigen::Vector3d(0.1, 0.05, 0.03);
+  scene.objects.push_back(box);
+  JudgedDatasetParameters p;
+  p.votes = 9;
+  const sim::GraspJudge judge(p.gripper, p.judge);
+  Grasp g;
+  g.center = Eigen::Vector3d(0.1, 0.05, 0.04);
+  g.closing = Eigen::Vector3d(1, 0, 0);
+  g.opening_width = 0.07;
+  sim::Rng rng(5);
+  const VoteResult clear = judgeWithVotes(scene, g, p, judge, rng);
+  EXPECT_EQ(clear.nominal, sim::GraspOutcome::kSuccess);
+  EXPECT_EQ(clear.successes, 9);
+  EXPECT_TRUE(clear.unanimous());
+  EXPECT_EQ(clear.label(), 1);
+  g.opening_width = 0.052;
+  const VoteResult marginal = judgeWithVotes(scene, g, p, judge, rng);
+  EXPECT_EQ(marginal.nominal, sim::GraspOutcome::kSuccess);
+  EXPECT_GT(marginal.successes, 0);
+  EXPECT_LT(marginal.successes, 9);
+  EXPECT_FALSE(marginal.unanimous());
+  EXPECT_EQ(marginal.label(), marginal.successes >= 5 ? 1 : -1);
+  // The majority rule by hand.
+  EXPECT_EQ((VoteResult{sim::GraspOutcome::kSuccess, 1, 3}).label(), -1);
+  EXPECT_EQ((VoteResult{sim::GraspOutcome::kEmpty, 2, 3}).label(), 1);
+  EXPECT_TRUE((VoteResult{sim::GraspOutcome::kEmpty, 0, 3}).unanimous());
+}
+
+TEST(JudgedDataset, PerturbationsStayWithinTheirBounds) {
+  Grasp g;
+  g.center = Eigen::Vector3d(0.1, 0.2, 0.3);
+  g.approach = Eigen::Vector3d(0, 0, -1);
+  g.closing = Eigen::Vector3d(1, 0, 0);
+  sim::Rng rng(9);
+  double max_shift = 0, max_angle = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Grasp q = perturbed(g, 0.002, 0.0524, rng);
+    max_shift = std::max(max_shift, (q.center - g.center).cwiseAbs().maxCoeff());
+    max_angle = std::max(max_angle, std::acos(std::clamp(q.approach.dot(g.approach), -1.0, 1.0)));
+    EXPECT_NEAR(q.approach.dot(q.closing), 0.0, 1e-12);
+    EXPECT_NEAR(q.closing.norm(), 1.0, 1e-12);
+  }
+  EXPECT_LE(max_shift, 0.002);
+  EXPECT_GT(max_shift, 0.0019);         // the whole range is used
+  EXPECT_LE(max_angle, 0.0524 + 1e-9);  // tilt of the approach
+  EXPECT_GT(max_angle, 0.05);
+}
+
+TEST(JudgedDataset, EvenOrZeroVotesAreRefused) {
+  JudgedDatasetParameters p;
+  p.scenes = 1;
+  const sim::ObjectSet objects = sim::ObjectSet::fromSpec("procedural:box");
+  for (int v : {0, 2, 4}) {
+    p.votes = v;
+    EXPECT_THROW(generateJudgedDataset(objects, nullptr, p, 1), std::invalid_argument) << v;
+  }
+}
+
+TEST(JudgedDataset, HardCaseScenesAreTaggedAndWideBoxesNeverSucceed) {
+  // Every scene a hard case: each example carries its case; the case decides the scene type
+  // (small object on a box: stacked; basket wall: basket; the others: a single object); a box
+  // wider than the opening in both directions is never grasped.
+  JudgedDatasetParameters p;
+  p.scenes = 12;
+  p.rolls_per_scene = 1;
+  p.judged_per_roll = 2;
+  p.hard_case_fraction = 1.0;
+  p.min_objects = 2;
+  p.max_objects = 3;
+  const JudgedDataset d =
+      generateJudgedDataset(sim::ObjectSet::fromSpec("procedural"), nullptr, p, 21);
+  ASSERT_GT(d.data.size(), 0u);
+  ASSERT_EQ(d.hard_case.size(), d.data.size());
+  std::set<int> seen;
+  for (std::size_t i = 0; i < d.data.size(); ++i) {
+    const auto c = static_cast<HardCase>(d.hard_case[i]);
+    seen.insert(d.hard_case[i]);
+    EXPECT_NE(c, HardCase::kNone);
+    const auto t = static_cast<sim::SceneType>(d.scene_type[i]);
+    if (c == HardCase::kSmallOnBox)
+      EXPECT_EQ(t, sim::SceneType::kStacked);
+    else if (c == HardCase::kBasketWall)
+      EXPECT_EQ(t, sim::SceneType::kBasket);
+    else
+      EXPECT_EQ(t, sim::SceneType::kSingle);
+    if (c == HardCase::kWiderThanOpening) {
+      EXPECT_LT(d.data.labels[i], 0) << i;
+    }
+  }
+  EXPECT_GE(seen.size(), 4u);
+  // Off (the default): no example is a hard case.
+  p.hard_case_fraction = 0.0;
+  p.scenes = 3;
+  const JudgedDataset n =
+      generateJudgedDataset(sim::ObjectSet::fromSpec("procedural"), nullptr, p, 21);
+  for (auto c : n.hard_case) EXPECT_EQ(c, 0);
 }
 
 TEST(JudgedDataset, SmallBoxCentredIsPositiveWideBoxIsNot) {
@@ -228,7 +341,6 @@ TEST(JudgedDataset, SmallBoxCentredIsPositiveWideBoxIsNot) {
   p.rolls_per_scene = 2;
   p.judged_per_roll = 4;
   p.focused_fraction = 1.0;
-  p.consistency_checks = 0;
   sim::ObjectSet small, wide;
   auto box = [](const std::string& n, double hx, double hy, double hz, double m) {
     return std::make_shared<const sim::ObjectModel>(
@@ -272,8 +384,17 @@ TEST(Pipeline, QuickProfileBeatsChanceAndShipsALoadableModel) {
   EXPECT_NE(readAll(out + "/MANIFEST.md")
                 .find("support vectors | " + std::to_string(r.model.support_vectors)),
             std::string::npos);
-  // 4 methods x 2 scene types in the end-to-end benchmark.
-  EXPECT_EQ(r.bench.size(), 8u);
+  // haf-top, haf-full, raw heights, highest, random x single, pile, packed in the benchmark.
+  ASSERT_EQ(r.bench.size(), 15u);
+  EXPECT_EQ(r.bench[0].method, "haf-top");
+  EXPECT_EQ(r.bench[1].method, "haf-full");
+  // The report names the hard cases and the votes.
+  const std::string report = readAll(out + "/report.md");
+  for (const char* s : {"bowl rim", "box edge", "flat object on the table", "small object on a box",
+                        "next to a basket wall", "wider than the opening", "judged 3 times",
+                        "Table 2", "Tables 3/4", "Table 5", "Section 5.2", "haf-full"})
+    EXPECT_NE(report.find(s), std::string::npos) << s;
+  EXPECT_GT(r.train_data.judge_calls, r.train_data.judged);
   // The detector loads the trained folder and finds grasps on the project's demo scene.
   const GraspDetector det = GraspDetector::fromModelDir(out, DetectorParameters::top());
   EXPECT_EQ(det.features().size(), p.features);
