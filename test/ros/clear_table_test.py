@@ -127,7 +127,11 @@ class ClearTableTest(unittest.TestCase):
         left = rospy.ServiceProxy('sim_world/capture', CaptureClouds)().objects_left
         self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED, r.message)
         self.assertEqual(r.stop_reason, ClearTableResult.STOP_PREEMPTED)
-        self.assertEqual(r.attempts, len(feedback))  # stopped between attempts: each one reported
+        # Stopped between attempts: every attempt but possibly the last was reported before the
+        # result (the last attempt's feedback and the result travel on different topics, and the
+        # client drops feedback that arrives after the result).
+        self.assertGreaterEqual(r.attempts, len(feedback))
+        self.assertLessEqual(r.attempts, len(feedback) + 1)
         self.assertEqual(len(r.records), r.attempts)
         self.assertGreaterEqual(r.attempts, 1)
         self.assertLess(r.attempts, 10)

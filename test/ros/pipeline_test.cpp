@@ -501,7 +501,8 @@ TEST(DriverStartup, UnknownRobotOrBackendExits) {
   r = haf_grasp::test::runCommand(
       bin + " __name:=bad_driver_2 _robot:=" + robotName() + " _backend:=fri", tempDir());
   EXPECT_EQ(1, r.code);
-  EXPECT_NE(std::string::npos, (r.out + r.err).find("unknown backend 'fri' (available: sim)"))
+  EXPECT_NE(std::string::npos,
+            (r.out + r.err).find("unknown backend 'fri' (available: sim, world)"))
       << r.out << r.err;
   r = haf_grasp::test::runCommand(bin + " __name:=bad_driver_3 _robot:=''", tempDir());
   EXPECT_EQ(1, r.code);

@@ -75,7 +75,8 @@ class ClearTable {
   /// A captured view: the camera cloud and the objects left (ground truth, -1 unknown).
   struct View {
     sensor_msgs::PointCloud2 cloud;
-    std::vector<sensor_msgs::PointCloud2> more;  ///< the world's further cameras, fused by calc_grasps
+    std::vector<sensor_msgs::PointCloud2>
+        more;  ///< the world's further cameras, fused by calc_grasps
     int objects_left = -1;
     double seconds = 0.0;
   };
