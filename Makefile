@@ -83,7 +83,9 @@ ASAN_ENV = ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:print_stacktrace=1:log_pa
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:log_path=$(SAN_LOGS)/ubsan
 # The pybind11 module under an uninstrumented python3: libasan must be loaded first
 # (LD_PRELOAD); leak checking is off there because CPython keeps its own allocations to exit.
-PY_ASAN_ENV = LD_PRELOAD=$(shell gcc -print-file-name=libasan.so) \
+# libstdc++ is preloaded too: python does not link it, and ASan's __cxa_throw interceptor,
+# resolved at start-up, otherwise finds no real __cxa_throw (CHECK failed on the first throw).
+PY_ASAN_ENV = LD_PRELOAD="$(shell gcc -print-file-name=libasan.so) $(shell gcc -print-file-name=libstdc++.so)" \
   ASAN_OPTIONS=detect_leaks=0:halt_on_error=1:print_stacktrace=1:log_path=$(SAN_LOGS)/asan-python \
   UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:log_path=$(SAN_LOGS)/ubsan-python
 TSAN_TESTS ?= grasp_detector_test
