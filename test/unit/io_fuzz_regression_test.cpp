@@ -56,6 +56,18 @@ std::string bytes(T v) {
   return s;
 }
 
+// A model folder of two HAF features with the given model.svm; returns its path.
+std::string modelFolder(const std::string& name, const std::string& model_svm) {
+  const std::string d = dir() + "/" + name;
+  std::filesystem::create_directories(d);
+  test::writeFile(
+      d, "features.txt",
+      "haf_grasp_features 1\nwindow 14\nhaf 1 0 0 13 13 -1 4 4 9 9\nhaf 1 0 0 6 13 -1 7 0 13 13\n");
+  test::writeFile(d, "range.txt", "x\n-1 1\n1 -1 2.5\n2 -3 1\n");
+  test::writeFile(d, "model.svm", model_svm);
+  return d;
+}
+
 }  // namespace
 
 TEST(IoFuzzRegression, AsciiWordsAreNotPoints) {
@@ -214,13 +226,8 @@ TEST(IoFuzzRegression, ModelWithoutPositiveClassIsRefusedWithoutLeaking) {
   // Found by the model harness: libsvm loads a model labelled "2 -1", SvmClassifier's
   // constructor then throws and (its destructor not running) leaked the svm_model; under
   // ASan (make test-sanitize) LeakSanitizer checks this test.
-  const std::string d = dir() + "/model_no_plus_one";
-  std::filesystem::create_directories(d);
-  test::writeFile(
-      d, "features.txt",
-      "haf_grasp_features 1\nwindow 14\nhaf 1 0 0 13 13 -1 4 4 9 9\nhaf 1 0 0 6 13 -1 7 0 13 13\n");
-  test::writeFile(d, "range.txt", "x\n-1 1\n1 -1 2.5\n2 -3 1\n");
-  test::writeFile(d, "model.svm",
+  const std::string d =
+      modelFolder("model_no_plus_one",
                   "svm_type c_svc\nkernel_type rbf\ngamma 0.5\nnr_class 2\ntotal_sv 2\nrho 0.1\n"
                   "label 2 -1\nnr_sv 1 1\nSV\n1 1:0.5 2:-0.25\n-1 1:-0.5 2:0.75\n");
   try {
@@ -255,16 +262,10 @@ TEST(IoFuzzRegression, SupportVectorIndexPastTheFeaturesIsRefused) {
   for (const Case& c : {Case{"1 0x1:0.5 2:-0.25\n", "support vector feature index out of range"},
                         Case{"1 1:0.5 3:-0.25\n", "uses feature 3 but the feature file has only 2"},
                         Case{"1 1:0.5 9999999:1\n", "uses feature 9999999"}}) {
-    const std::string d = dir() + "/model_sv_index";
-    std::filesystem::create_directories(d);
-    test::writeFile(d, "features.txt",
-                    "haf_grasp_features 1\nwindow 14\nhaf 1 0 0 13 13 -1 4 4 9 9\nhaf 1 0 0 6 13 "
-                    "-1 7 0 13 13\n");
-    test::writeFile(d, "range.txt", "x\n-1 1\n1 -1 2.5\n2 -3 1\n");
-    test::writeFile(d, "model.svm",
-                    std::string("svm_type c_svc\nkernel_type rbf\ngamma 0.5\nnr_class 2\n"
-                                "total_sv 2\nrho 0.1\nlabel 1 -1\nnr_sv 1 1\nSV\n") +
-                        c.sv + "-1 1:-0.5 2:0.75\n");
+    const std::string d = modelFolder(
+        "model_sv_index", std::string("svm_type c_svc\nkernel_type rbf\ngamma 0.5\nnr_class 2\n"
+                                      "total_sv 2\nrho 0.1\nlabel 1 -1\nnr_sv 1 1\nSV\n") +
+                              c.sv + "-1 1:-0.5 2:0.75\n");
     try {
       GraspDetector::fromModelDir(d, DetectorParameters::top());
       ADD_FAILURE() << "accepted: " << c.sv;
@@ -288,15 +289,9 @@ TEST(IoFuzzRegression, HugeNumbersAndRepeatedKeysInTheModelHeaderAreRefused) {
         // Found by the model harness (LeakSanitizer): libsvm leaked the
         // first 'rho' array.
         Case{"nr_class 2\ntotal_sv 2\nrho 0.5\n", sv_ok, "'rho' appears twice in the header"}}) {
-    const std::string d = dir() + "/model_huge_numbers";
-    std::filesystem::create_directories(d);
-    test::writeFile(d, "features.txt",
-                    "haf_grasp_features 1\nwindow 14\nhaf 1 0 0 13 13 -1 4 4 9 9\nhaf 1 0 0 6 13 "
-                    "-1 7 0 13 13\n");
-    test::writeFile(d, "range.txt", "x\n-1 1\n1 -1 2.5\n2 -3 1\n");
-    test::writeFile(d, "model.svm",
-                    "svm_type c_svc\nkernel_type rbf\ngamma 0.5\n" + c.header +
-                        "rho 0.1\nlabel 1 -1\nnr_sv 1 1\nSV\n" + c.sv);
+    const std::string d = modelFolder("model_huge_numbers",
+                                      "svm_type c_svc\nkernel_type rbf\ngamma 0.5\n" + c.header +
+                                          "rho 0.1\nlabel 1 -1\nnr_sv 1 1\nSV\n" + c.sv);
     try {
       GraspDetector::fromModelDir(d, DetectorParameters::top());
       ADD_FAILURE() << "accepted: " << c.header;
