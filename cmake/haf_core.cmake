@@ -4,6 +4,7 @@ haf_add_ros_free_library(haf_grasp_core
   src/core/features.cpp
   src/core/dot_kernel.cpp
   src/core/classifier.cpp
+  src/core/svm_model_file.cpp
   src/core/weighting.cpp
   src/core/table_frame.cpp
   src/core/window_grid.cpp

@@ -8,9 +8,10 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
-#include <set>
 #include <sstream>
 #include <stdexcept>
+
+#include "haf_grasp/core/svm_model_file.hpp"
 
 namespace haf_grasp {
 namespace {
@@ -23,99 +24,60 @@ bool parseDouble(const std::string& s, double& v) {
   if (s.empty()) return false;
   char* end = nullptr;
   v = std::strtod(s.c_str(), &end);
-  return end && *end == '\0' && std::isfinite(v);
-}
-
-// Checks a libsvm model file before libsvm's loader sees it: libsvm does not detect a
-// truncated support-vector section or NaN values, and would read past its buffers.
-void validateModelFile(const std::string& path, int expected_features) {
-  std::ifstream in(path);
-  if (!in) fail(path, "cannot open SVM model");
-  std::string line;
-  long total_sv = -1;
-  int nr_class = -1;
-  bool have_sv = false, have_rho = false, have_label = false;
-  std::string kernel;
-  std::set<std::string> seen;
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::string key;
-    if (!(ls >> key)) continue;
-    if (key == "SV") {
-      have_sv = true;
-      break;
-    }
-    // libsvm allocates a header array each time its key appears and frees only the last.
-    if (!seen.insert(key).second) fail(path, "'" + key + "' appears twice in the header");
-    std::string value;
-    std::vector<std::string> values;
-    while (ls >> value) values.push_back(value);
-    double v = 0.0;
-    if (key == "svm_type") {
-      if (values.size() != 1 || values[0] != "c_svc")
-        fail(path, "svm_type must be c_svc (a two-class classifier)");
-    } else if (key == "kernel_type") {
-      if (values.size() != 1) fail(path, "bad kernel_type line");
-      kernel = values[0];
-    } else if (key == "nr_class") {
-      // Compared as double before any cast: a cast of an out-of-range double is undefined.
-      if (values.size() != 1 || !parseDouble(values[0], v)) fail(path, "bad nr_class");
-      nr_class = v == 2.0 ? 2 : -1;
-    } else if (key == "total_sv") {
-      if (values.size() != 1 || !parseDouble(values[0], v) || !(v >= 1 && v <= 1e9))
-        fail(path, "bad total_sv");
-      total_sv = static_cast<long>(v);
-    } else if (key == "rho" || key == "gamma" || key == "coef0" || key == "degree" ||
-               key == "probA" || key == "probB" || key == "label" || key == "nr_sv") {
-      if (values.empty()) fail(path, "'" + key + "' has no value");
-      for (const auto& s : values)
-        if (!parseDouble(s, v)) fail(path, "'" + key + "' has a non-numeric or NaN value");
-      if (key == "rho") have_rho = true;
-      if (key == "label") have_label = true;
-      if (key == "gamma" && !(v > 0.0)) fail(path, "gamma must be > 0");
-    } else {
-      fail(path, "unknown header line '" + key + "' (not a libsvm model?)");
-    }
-  }
-  if (!have_sv) fail(path, "no 'SV' section (truncated or not a libsvm model)");
-  if (nr_class != 2) fail(path, "nr_class must be 2");
-  if (total_sv < 1 || !have_rho || !have_label) fail(path, "header lacks total_sv, rho or label");
-  if (kernel.empty()) fail(path, "header lacks kernel_type");
-  long rows = 0;
-  while (std::getline(in, line)) {
-    std::istringstream ls(line);
-    std::string tok;
-    if (!(ls >> tok)) continue;
-    ++rows;
-    double coef = 0.0;
-    if (!parseDouble(tok, coef))
-      fail(path, "support vector " + std::to_string(rows) + ": bad coefficient");
-    int last = 0;
-    while (ls >> tok) {
-      const auto colon = tok.find(':');
-      double idx = 0.0, val = 0.0;
-      if (colon == std::string::npos || !parseDouble(tok.substr(0, colon), idx) ||
-          !parseDouble(tok.substr(colon + 1), val))
-        fail(path, "support vector " + std::to_string(rows) + ": bad entry '" + tok + "'");
-      if (!(idx >= 1.0 && idx <= 2147483647.0))
-        fail(path, "support vector " + std::to_string(rows) + ": feature index '" +
-                       tok.substr(0, colon) + "' out of range");
-      const int i = static_cast<int>(idx);
-      if (i <= last)
-        fail(path, "support vector " + std::to_string(rows) + ": indices not increasing");
-      if (i > expected_features)
-        fail(path, "support vector " + std::to_string(rows) + " uses feature " + std::to_string(i) +
-                       " but the feature file has only " + std::to_string(expected_features) +
-                       " (mismatched model)");
-      last = i;
-    }
-  }
-  if (rows != total_sv)
-    fail(path, "expected " + std::to_string(total_sv) + " support vectors, found " +
-                   std::to_string(rows) + " (truncated?)");
+  return end == s.c_str() + s.size() && std::isfinite(v);
 }
 
 }  // namespace
+
+// The parsed model as a libsvm svm_model for svm_predict_values (the reference evaluation and
+// the polynomial and sigmoid kernels); its arrays are owned here, never by libsvm.
+struct SvmClassifier::LibsvmModel {
+  svm_model model{};
+  std::vector<svm_node> nodes;
+  std::vector<svm_node*> rows;
+  std::vector<double> coef;
+  double* coef_rows[1] = {nullptr};
+  double rho = 0.0;
+  int labels[2] = {0, 0};
+  int nr_sv[2] = {0, 0};
+
+  explicit LibsvmModel(const SvmModelFile& f) : coef(f.coef), rho(f.rho) {
+    const int m = f.supportVectorCount();
+    nodes.reserve(f.entries.size() + static_cast<std::size_t>(m));
+    std::vector<std::size_t> starts;
+    for (int i = 0; i < m; ++i) {
+      starts.push_back(nodes.size());
+      for (std::size_t k = f.row_start[i]; k < f.row_start[i + 1]; ++k)
+        nodes.push_back({f.entries[k].index, f.entries[k].value});
+      nodes.push_back({-1, 0.0});
+    }
+    for (const std::size_t start : starts) rows.push_back(&nodes[start]);
+    coef_rows[0] = coef.data();
+    for (int k = 0; k < 2; ++k) {
+      labels[k] = f.labels[k];
+      nr_sv[k] = f.nr_sv[k];
+    }
+    using K = SvmModelFile::Kernel;
+    model.param.svm_type = C_SVC;
+    model.param.kernel_type = f.kernel == K::kLinear       ? LINEAR
+                              : f.kernel == K::kPolynomial ? POLY
+                              : f.kernel == K::kRbf        ? RBF
+                                                           : SIGMOID;
+    model.param.degree = f.degree;
+    model.param.gamma = f.gamma;
+    model.param.coef0 = f.coef0;
+    model.nr_class = 2;
+    model.l = m;
+    model.SV = rows.data();
+    model.sv_coef = coef_rows;
+    model.rho = &rho;
+    model.label = labels;
+    model.nSV = nr_sv;
+    model.free_sv = 0;
+  }
+};
+
+namespace {}  // namespace
 
 // ---------------------------------------------------------------- RangeScaler
 RangeScaler::RangeScaler(double lower, double upper, std::vector<double> min,
@@ -224,36 +186,20 @@ SvmClassifier::SvmClassifier(const std::string& model_path, const std::string& r
     fail(range_path, "lists " + std::to_string(scaler_.featureCount()) +
                          " features but the feature file has " + std::to_string(expected_features) +
                          " (mismatched model)");
-  validateModelFile(model_path, expected_features);
-  model_ = svm_load_model(model_path.c_str());
-  if (!model_) fail(model_path, "libsvm could not load the model");
-  // The destructor does not run when the constructor throws: free the model on a failure below.
-  struct FreeOnThrow {
-    svm_model*& model;
-    bool armed = true;
-    ~FreeOnThrow() {
-      if (armed) svm_free_and_destroy_model(&model);
-    }
-  } guard{model_};
-  if (svm_get_nr_class(model_) != 2) fail(model_path, "not a two-class model");
-  int labels[2];
-  svm_get_labels(model_, labels);
-  if (labels[0] != 1 && labels[1] != 1) fail(model_path, "no class labelled +1 (graspable)");
-  sign_ = labels[0] == 1 ? 1.0 : -1.0;
-  rbf_ = model_->param.kernel_type == RBF;
-  gamma_ = model_->param.gamma;
-  rho_ = model_->rho[0];
-  const int m = model_->l;
+  const SvmModelFile file = readSvmModelFile(model_path, expected_features);
+  if (file.labels[0] != 1 && file.labels[1] != 1)
+    fail(model_path, "no class labelled +1 (graspable)");
+  sign_ = file.labels[0] == 1 ? 1.0 : -1.0;
+  rbf_ = file.kernel == SvmModelFile::Kernel::kRbf;
+  gamma_ = file.gamma;
+  rho_ = file.rho;
+  const int m = file.supportVectorCount();
   sv_.setZero(m, expected_features);
   coef_.resize(m);
   for (int i = 0; i < m; ++i) {
-    coef_[i] = static_cast<float>(model_->sv_coef[0][i]);
-    for (const svm_node* p = model_->SV[i]; p->index != -1; ++p) {
-      // libsvm's own reading can differ from validateModelFile's: check again what it read.
-      if (p->index < 1 || p->index > expected_features)
-        fail(model_path, "support vector feature index out of range");
-      sv_(i, p->index - 1) = static_cast<float>(p->value);
-    }
+    coef_[i] = static_cast<float>(file.coef[i]);
+    for (std::size_t k = file.row_start[i]; k < file.row_start[i + 1]; ++k)
+      sv_(i, file.entries[k].index - 1) = static_cast<float>(file.entries[k].value);
   }
   dots_ = DotKernel(sv_.data(), m, expected_features);
   // Padded to the kernel's width; padding has coefficient 0.
@@ -262,25 +208,24 @@ SvmClassifier::SvmClassifier(const std::string& model_path, const std::string& r
   neg_g_sv_sq_ = Eigen::ArrayXf::Zero(dots_.padded());
   neg_g_sv_sq_.head(m) = -static_cast<float>(gamma_) * sv_.rowwise().squaredNorm().array();
   scaler_.affine(scale_mul_, scale_add_);
-  if (model_->param.kernel_type == LINEAR) {
-    // sum_i coef_i <s_i, scaled> = <w, raw * mul + add>: one weight vector on the raw features
-    // and a constant, whatever the number of SVs.
-    Eigen::VectorXd w = Eigen::VectorXd::Zero(expected_features);
-    for (int i = 0; i < m; ++i)
-      for (const svm_node* p = model_->SV[i]; p->index != -1; ++p)
-        w[p->index - 1] += model_->sv_coef[0][i] * p->value;
-    linear_w_ = w.cwiseProduct(scale_mul_.transpose());
-    linear_b_ = w.dot(scale_add_.transpose()) - rho_;
-    if (!linear_w_.allFinite() || !std::isfinite(linear_b_))
-      fail(model_path, "linear weights are not finite");
-  }
-  guard.armed = false;
+  if (file.kernel == SvmModelFile::Kernel::kLinear) setLinearWeights(file, model_path);
+  libsvm_ = std::make_unique<LibsvmModel>(file);
 }
 
-SvmClassifier::~SvmClassifier() {
-  if (model_) svm_free_and_destroy_model(&model_);
+// sum_i coef_i <s_i, scaled> = <w, raw * mul + add>: one weight vector on the raw features and
+// a constant, whatever the number of SVs.
+void SvmClassifier::setLinearWeights(const SvmModelFile& file, const std::string& model_path) {
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(featureCount());
+  for (int i = 0; i < file.supportVectorCount(); ++i)
+    for (std::size_t k = file.row_start[i]; k < file.row_start[i + 1]; ++k)
+      w[file.entries[k].index - 1] += file.coef[i] * file.entries[k].value;
+  linear_w_ = w.cwiseProduct(scale_mul_.transpose());
+  linear_b_ = w.dot(scale_add_.transpose()) - rho_;
+  if (!linear_w_.allFinite() || !std::isfinite(linear_b_))
+    fail(model_path, "linear weights are not finite");
 }
 
+SvmClassifier::~SvmClassifier() = default;
 void SvmClassifier::decide(const FeatureRows& raw, Eigen::VectorXd& out) const {
   if (raw.cols() != featureCount())
     throw std::invalid_argument("SvmClassifier: " + std::to_string(raw.cols()) +
@@ -335,7 +280,7 @@ void SvmClassifier::decideWithLibsvm(const FeatureMatrix& scaled, Eigen::VectorX
     }
     nodes[n].index = -1;
     double dec = 0.0;
-    svm_predict_values(model_, nodes.data(), &dec);
+    svm_predict_values(&libsvm_->model, nodes.data(), &dec);
     out[i] = sign_ * dec;
   }
 }

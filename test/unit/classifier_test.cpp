@@ -1,4 +1,5 @@
 #include "haf_grasp/core/classifier.hpp"
+#include "haf_grasp/core/svm_model_file.hpp"
 
 #include "test_util.hpp"
 
@@ -203,14 +204,15 @@ TEST(SvmClassifier, RefusesCorruptOrMismatchedFiles) {
   const std::string truncated = writeFile("trunc.svm", text.substr(0, text.size() * 2 / 3));
   EXPECT_NE(loadError(truncated, sm.range, sm.d).find("(truncated?)"), std::string::npos)
       << loadError(truncated, sm.range, sm.d);
-  EXPECT_EQ(loadError(writeFile("garbage.svm", "\x7f\x45LF garbage\n"), sm.range, sm.d),
-            tempDir() + "/garbage.svm: unknown header line '\x7f\x45LF' (not a libsvm model?)");
+  EXPECT_EQ(
+      loadError(writeFile("garbage.svm", "\x7f\x45LF garbage\n"), sm.range, sm.d),
+      tempDir() + "/garbage.svm: line 1: unknown header line '\x7f\x45LF' (not a libsvm model?)");
   std::string nan_text = text;
   const auto sv = nan_text.find("SV\n");
   nan_text.replace(nan_text.find(":", sv), 1, ":nan ");
-  EXPECT_NE(
-      loadError(writeFile("nan.svm", nan_text), sm.range, sm.d).find("support vector 1: bad entry"),
-      std::string::npos);
+  EXPECT_NE(loadError(writeFile("nan.svm", nan_text), sm.range, sm.d)
+                .find("support vector 1: value 'nan' is not a finite number"),
+            std::string::npos);
   // Model uses 6 features; a feature file of 3 does not match it.
   const std::string r3 = writeFile("r3.txt", "x\n-1 1\n1 0 1\n2 0 1\n3 0 1\n");
   EXPECT_NE(loadError(sm.model, r3, 3).find("(mismatched model)"), std::string::npos);
@@ -243,6 +245,112 @@ TEST(SvmClassifier, LinearModelCollapsesToOneWeightVector) {
   c.scaler().apply(scaled);
   c.decideWithLibsvm(scaled, ref);
   EXPECT_LT((out - ref).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(SvmClassifier, PolynomialAndSigmoidKernelsFollowLibsvmsFormulas) {
+  // Identity scaling on [-1, 1]; SVs s1 = (1, 0) with coefficient 1, s2 = (0, 1) with -0.5;
+  // rho 0.25; x = (0.5, 1): x.s1 = 0.5, x.s2 = 1.
+  const std::string range = writeFile("id_range.txt", "x\n-1 1\n1 -1 1\n2 -1 1\n");
+  const std::string sv =
+      "nr_class 2\ntotal_sv 2\nrho 0.25\nlabel 1 -1\nnr_sv 1 1\nSV\n"
+      "1 1:1\n-0.5 2:1\n";
+  FeatureMatrix raw(1, 2);
+  raw << 0.5, 1.0;
+  Eigen::VectorXd out, ref;
+  // Polynomial (gamma x.s + coef0)^degree: 1.25^2 - 0.5 * 1.5^2 - 0.25 = 0.1875.
+  SvmClassifier poly(writeFile("poly.svm",
+                               "svm_type c_svc\nkernel_type polynomial\ndegree 2\n"
+                               "gamma 0.5\ncoef0 1\n" +
+                                   sv),
+                     range, 2);
+  poly.decide(raw, out);
+  EXPECT_NEAR(out[0], 0.1875, 1e-12);
+  // Sigmoid tanh(gamma x.s + coef0).
+  SvmClassifier sigmoid(
+      writeFile("sigmoid.svm", "svm_type c_svc\nkernel_type sigmoid\ngamma 0.5\ncoef0 1\n" + sv),
+      range, 2);
+  sigmoid.decide(raw, out);
+  EXPECT_NEAR(out[0], std::tanh(1.25) - 0.5 * std::tanh(1.5) - 0.25, 1e-12);
+  // RBF exp(-gamma |x - s|^2): |x - s1|^2 = 1.25, |x - s2|^2 = 0.25.
+  SvmClassifier rbf(writeFile("rbf2.svm", "svm_type c_svc\nkernel_type rbf\ngamma 0.5\n" + sv),
+                    range, 2);
+  rbf.decide(raw, out);
+  EXPECT_NEAR(out[0], std::exp(-0.625) - 0.5 * std::exp(-0.125) - 0.25, 1e-6);
+  // Labels "-1 1": libsvm's value is for -1, the classifier's for +1.
+  std::string flipped = "svm_type c_svc\nkernel_type rbf\ngamma 0.5\n" + sv;
+  flipped.replace(flipped.find("label 1 -1"), 10, "label -1 1");
+  SvmClassifier rbf_flipped(writeFile("rbf_flipped.svm", flipped), range, 2);
+  rbf_flipped.decide(raw, ref);
+  EXPECT_NEAR(ref[0], -out[0], 1e-6);
+}
+
+TEST(SvmModelFile, ReadsWhatSvmSaveModelWritesAsLibsvmDoes) {
+  const SmallModel& sm = smallModel();
+  const SvmModelFile f = readSvmModelFile(sm.model, sm.d);
+  svm_model* ref = svm_load_model(sm.model.c_str());
+  ASSERT_NE(ref, nullptr);
+  EXPECT_EQ(f.kernel, SvmModelFile::Kernel::kRbf);
+  EXPECT_EQ(f.gamma, ref->param.gamma);
+  EXPECT_EQ(f.rho, ref->rho[0]);
+  EXPECT_EQ(f.labels[0], ref->label[0]);
+  EXPECT_EQ(f.labels[1], ref->label[1]);
+  EXPECT_EQ(f.nr_sv[0], ref->nSV[0]);
+  EXPECT_EQ(f.nr_sv[1], ref->nSV[1]);
+  ASSERT_EQ(f.supportVectorCount(), ref->l);
+  ASSERT_EQ(f.row_start.size(), static_cast<std::size_t>(ref->l) + 1);
+  for (int i = 0; i < ref->l; ++i) {
+    EXPECT_EQ(f.coef[i], ref->sv_coef[0][i]) << "SV " << i;
+    std::size_t k = f.row_start[i];
+    for (const svm_node* p = ref->SV[i]; p->index != -1; ++p, ++k) {
+      ASSERT_LT(k, f.row_start[i + 1]) << "SV " << i;
+      EXPECT_EQ(f.entries[k].index, p->index);
+      EXPECT_EQ(f.entries[k].value, p->value);
+    }
+    EXPECT_EQ(k, f.row_start[i + 1]) << "SV " << i;
+  }
+  svm_free_and_destroy_model(&ref);
+}
+
+TEST(SvmModelFile, RefusesMalformedHeadersNamingTheLine) {
+  struct Case {
+    std::string header, sv, expect;
+  };
+  const std::string ok_sv = "1 1:0.5\n-1 2:0.5\n";
+  const std::string base = "nr_class 2\ntotal_sv 2\nrho 0\nlabel 1 -1\n";
+  for (const Case& c : {
+           Case{"kernel_type rbf\ngamma 1\n" + base + "nr_sv 1 1 1\n", ok_sv,
+                "line 8: 'nr_sv' takes 2 value(s), found 3"},
+           Case{"kernel_type rbf\n" + base + "nr_sv 1 1\n", ok_sv, "header lacks 'gamma'"},
+           Case{"kernel_type rbf\ngamma 1\n" + base, ok_sv, "header lacks 'nr_sv'"},
+           Case{"kernel_type polynomial\ngamma 1\ncoef0 0\n" + base + "nr_sv 1 1\n", ok_sv,
+                "header lacks 'degree'"},
+           Case{"kernel_type sigmoid\ngamma 1\n" + base + "nr_sv 1 1\n", ok_sv,
+                "header lacks 'coef0'"},
+           Case{"kernel_type precomputed\n" + base + "nr_sv 1 1\n", ok_sv,
+                "line 2: kernel_type 'precomputed' is not linear, polynomial, rbf or sigmoid"},
+           Case{"kernel_type rbf\ngamma 0\n" + base + "nr_sv 1 1\n", ok_sv,
+                "line 3: gamma must be > 0"},
+           Case{"kernel_type linear\n" + base + "nr_sv 2 1\n", ok_sv,
+                "nr_sv 2 + 1 is not total_sv 2"},
+           Case{"kernel_type linear\n" + base + "nr_sv 1 1\n", ok_sv + "1 1:1\n",
+                "line 11: more support vectors than total_sv 2"},
+           Case{"kernel_type linear\n" + base + "nr_sv 1 1\n", "1 2:0.5 1:0.5\n-1 2:0.5\n",
+                "line 9: support vector 1: indices not increasing"},
+           Case{"kernel_type linear\n" + base + "nr_sv 1 1\n", "1 1:0.5 2\n-1 2:0.5\n",
+                "support vector 1: bad entry '2' (no ':')"},
+       }) {
+    const std::string path =
+        writeFile("bad_header.svm", "svm_type c_svc\n" + c.header + "SV\n" + c.sv);
+    const std::string error = loadError(path, writeFile("id2.txt", "x\n-1 1\n1 -1 1\n2 -1 1\n"), 2);
+    EXPECT_NE(error.find(c.expect), std::string::npos) << c.header << "\n -> " << error;
+  }
+  // label 0 1 (libsvm's first label 0) is fine; two equal labels are not.
+  const std::string same = writeFile(
+      "same_labels.svm", "svm_type c_svc\nkernel_type linear\n" + std::string("nr_class 2\n") +
+                             "total_sv 2\nrho 0\nlabel 1 1\nnr_sv 1 1\nSV\n" + ok_sv);
+  EXPECT_NE(loadError(same, writeFile("id2.txt", "x\n-1 1\n1 -1 1\n2 -1 1\n"), 2)
+                .find("both classes have the same label"),
+            std::string::npos);
 }
 
 namespace {

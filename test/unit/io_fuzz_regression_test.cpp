@@ -252,16 +252,17 @@ TEST(IoFuzzRegression, NegativeRangeFileIndexIsRefusedWithoutUndefinedBehaviour)
 }
 
 TEST(IoFuzzRegression, SupportVectorIndexPastTheFeaturesIsRefused) {
-  // Found by the model harness: a support-vector index that libsvm reads differently from the
+  // Found by the model harness: a support-vector index that libsvm read differently from the
   // file check (libsvm reads "0x2" as 0 with strtol, the check as 2 with strtod) reached the
-  // support-vector matrix at column -1. Every index libsvm read is now checked too.
+  // support-vector matrix at column -1. The model is now read by one parser only.
   struct Case {
     const char* sv;
     const char* expect;
   };
-  for (const Case& c : {Case{"1 0x1:0.5 2:-0.25\n", "support vector feature index out of range"},
-                        Case{"1 1:0.5 3:-0.25\n", "uses feature 3 but the feature file has only 2"},
-                        Case{"1 1:0.5 9999999:1\n", "uses feature 9999999"}}) {
+  for (const Case& c :
+       {Case{"1 0x1:0.5 2:-0.25\n", "line 10: support vector 1: index '0x1' is not an integer"},
+        Case{"1 1:0.5 3:-0.25\n", "uses feature 3 but the feature file has only 2"},
+        Case{"1 1:0.5 9999999:1\n", "uses feature 9999999"}}) {
     const std::string d = modelFolder(
         "model_sv_index", std::string("svm_type c_svc\nkernel_type rbf\ngamma 0.5\nnr_class 2\n"
                                       "total_sv 2\nrho 0.1\nlabel 1 -1\nnr_sv 1 1\nSV\n") +
@@ -275,6 +276,37 @@ TEST(IoFuzzRegression, SupportVectorIndexPastTheFeaturesIsRefused) {
   }
 }
 
+TEST(IoFuzzRegression, ModelFilesNeverReachLibsvmsLoader) {
+  // Found by the model harness with a fresh corpus (CI): libsvm's svm_load_model called strtod
+  // on a null pointer for a support-vector line starting with NUL bytes (a SEGV), and leaked its
+  // probA array on "probA 2 2". The model file is now read by readSvmModelFile alone.
+  const std::string header =
+      "svm_type c_svc\nkernel_type rbf\ngamma 0.5\nnr_class 2\ntotal_sv 2\nrho 0.1\n"
+      "label 1 -1\n";
+  struct Case {
+    std::string text, expect;
+  };
+  for (const Case& c : {
+           Case{header + "nr_sv 1 1\nSV\n1 1:0.5 2:-0.25\n" + std::string("\0\0\0\0", 4) +
+                    "-1 1:-0.5 2:0.75\n",
+                "model.svm: line 11: NUL byte (not a text file?)"},
+           Case{header + "probA 2 2\nnr_sv 1 1\nSV\n1 1:0.5\n-1 2:0.75\n",
+                "model.svm: line 8: 'probA' takes 1 value(s), found 2"},
+       }) {
+    const std::string d = modelFolder("model_libsvm_loader", c.text);
+    try {
+      GraspDetector::fromModelDir(d, DetectorParameters::top());
+      ADD_FAILURE() << "accepted: " << c.expect;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(c.expect), std::string::npos) << e.what();
+    }
+  }
+  // probA and probB with one value each (svm-train -b 1) are read and ignored.
+  const std::string d = modelFolder(
+      "model_prob", header + "probA -1.5\nprobB 0.1\nnr_sv 1 1\nSV\n1 1:0.5\n-1 2:0.75\n");
+  EXPECT_NO_THROW(GraspDetector::fromModelDir(d, DetectorParameters::top()));
+}
+
 TEST(IoFuzzRegression, HugeNumbersAndRepeatedKeysInTheModelHeaderAreRefused) {
   // Found by the model harness (UBSan): "nr_class 2.7e77" was cast to int. Under
   // make test-sanitize a cast of an out-of-range double aborts this test.
@@ -283,9 +315,10 @@ TEST(IoFuzzRegression, HugeNumbersAndRepeatedKeysInTheModelHeaderAreRefused) {
   };
   const std::string sv_ok = "1 1:0.5 2:-0.25\n-1 1:-0.5 2:0.75\n";
   for (const Case& c :
-       {Case{"nr_class 2.7e77\ntotal_sv 2\n", sv_ok, "nr_class must be 2"},
-        Case{"nr_class 2\ntotal_sv 1e300\n", sv_ok, "bad total_sv"},
-        Case{"nr_class 2\ntotal_sv 2\n", "1 1e300:0.5\n-1 1:-0.5 2:0.75\n", "'1e300' out of range"},
+       {Case{"nr_class 2.7e77\ntotal_sv 2\n", sv_ok, "nr_class must be 2, not '2.7e77'"},
+        Case{"nr_class 2\ntotal_sv 1e300\n", sv_ok, "'1e300' is not an integer"},
+        Case{"nr_class 2\ntotal_sv 2\n", "1 1e300:0.5\n-1 1:-0.5 2:0.75\n",
+             "index '1e300' is not an integer"},
         // Found by the model harness (LeakSanitizer): libsvm leaked the
         // first 'rho' array.
         Case{"nr_class 2\ntotal_sv 2\nrho 0.5\n", sv_ok, "'rho' appears twice in the header"}}) {

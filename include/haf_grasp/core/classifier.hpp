@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-struct svm_model;
-
 namespace haf_grasp {
+
+struct SvmModelFile;
 
 using FeatureRows = Eigen::Ref<const FeatureMatrix>;
 
@@ -78,7 +78,7 @@ class RangeScaler {
 /// products, then a fused exp-and-sum per window (decision values equal svm_predict_values up to
 /// float rounding, |error| < 1e-4 * (1 + sum|coef|) in practice; see classifier_test). Linear
 /// models collapse to one weight vector (a dot product per row); other kernels go through libsvm
-/// row by row.
+/// row by row. The model file is read by readSvmModelFile (svm_model_file.hpp), not by libsvm.
 class SvmClassifier : public Classifier {
  public:
   /// @param expected_features the feature-file size the model must match.
@@ -103,7 +103,10 @@ class SvmClassifier : public Classifier {
   bool isRbf() const { return rbf_; }
 
  private:
-  svm_model* model_ = nullptr;
+  struct LibsvmModel;  // the parsed model in libsvm's form, for svm_predict_values
+  void setLinearWeights(const SvmModelFile& file, const std::string& model_path);
+
+  std::unique_ptr<LibsvmModel> libsvm_;
   RangeScaler scaler_;
   bool rbf_ = false;
   double gamma_ = 0.0;
