@@ -27,6 +27,7 @@ CATKIN := cd $(WS) && catkin_make -j$(JOBS) -DPYTHON_EXECUTABLE=/usr/bin/python3
 FUZZ_BUILD ?= $(ROOT)_fuzz
 FUZZ_TIME ?= 60
 FUZZ_JOBS ?= 2
+FUZZ_SEED ?= 0
 FUZZ_HARNESSES ?=
 
 .PHONY: deps build demo test bench model model-quick fuzz clean test-sanitize test-tsan soak
@@ -140,7 +141,7 @@ soak: build
 	  --goals $(SOAK_GOALS) --seed $(SOAK_SEED) --shared $(SHARED) --sim-bin $(BIN)/haf_sim --out $(SOAK_OUT)
 # The harnesses need the generated haf_grasp message headers of the catkin build.
 fuzz: build
-	@FUZZ_TIME=$(FUZZ_TIME) FUZZ_JOBS=$(FUZZ_JOBS) FUZZ_BUILD_JOBS=$(JOBS) bash $(ROOT)/fuzz/run.sh \
+	@FUZZ_TIME=$(FUZZ_TIME) FUZZ_JOBS=$(FUZZ_JOBS) FUZZ_SEED=$(FUZZ_SEED) FUZZ_BUILD_JOBS=$(JOBS) bash $(ROOT)/fuzz/run.sh \
 	  $(FUZZ_BUILD) $(SHARED) $(WS)/devel/include $(FUZZ_HARNESSES)
 
 clean:

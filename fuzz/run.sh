@@ -6,7 +6,8 @@
 #   fuzz/run.sh BUILD_DIR SHARED_DIR MSG_INCLUDE_DIR [HARNESS...]
 # Environment: FUZZ_TIME (s per harness, 60), FUZZ_JOBS (harnesses at once, 2),
 # FUZZ_RUNS (stop after this many executions instead, 0 = no limit), FUZZ_RSS_MB (2048),
-# FUZZ_TIMEOUT (s per input, 10), FUZZ_BUILD_JOBS (2).
+# FUZZ_TIMEOUT (s per input, 10), FUZZ_BUILD_JOBS (2), FUZZ_SEED (libFuzzer's -seed; 0 = a new
+# random seed each run; with a fixed seed and an empty corpus a run replays the same inputs).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${1:?build dir}; shared=${2:?shared dir}; msg_include=${3:?generated message include dir}
@@ -34,7 +35,7 @@ run_one() {
   mkdir -p "$build/corpus/$h" "$build/artifacts/$h" "$build/logs"
   nice -n 10 "$build/cmake/fuzz_$h" "$build/corpus/$h" "$build/seeds/$h" \
     -max_total_time="$time_s" -runs="$([ "$runs" -gt 0 ] && echo "$runs" || echo -1)" \
-    -rss_limit_mb="${FUZZ_RSS_MB:-2048}" -timeout="${FUZZ_TIMEOUT:-10}" -print_final_stats=1 -detect_leaks=1 \
+    -rss_limit_mb="${FUZZ_RSS_MB:-2048}" -timeout="${FUZZ_TIMEOUT:-10}" -print_final_stats=1 -detect_leaks=1 -seed="${FUZZ_SEED:-0}" \
     -artifact_prefix="$build/artifacts/$h/" > "$build/logs/$h.log" 2>&1
   echo $? > "$build/logs/$h.rc"
 }
