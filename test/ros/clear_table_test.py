@@ -10,11 +10,11 @@ clear_table) on a simulated world. ~case selects what is checked:
             with stop reason empty);
   preempt   a cancel stops the task between attempts with the counts so far; the arm is still.
 No timing assertions (only hang guards)."""
+import os
 import sys
 import threading
 import unittest
 
-import actionlib
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
@@ -23,6 +23,9 @@ from sensor_msgs.msg import JointState
 from haf_grasp.msg import ClearTableAction, ClearTableAttempt, ClearTableGoal, ClearTableResult
 from haf_grasp.srv import CaptureClouds
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from goal_client import GoalClient  # noqa: E402  (SimpleActionClient without its lost-result race)
+
 TASK_TIMEOUT = 900.0  # [s] hang guard of one task
 
 
@@ -30,7 +33,7 @@ class ClearTableTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node('clear_table_test')
-        cls.client = actionlib.SimpleActionClient('clear_table', ClearTableAction)
+        cls.client = GoalClient('clear_table', ClearTableAction)
         assert cls.client.wait_for_server(rospy.Duration(120.0)), 'no clear_table server'
         rospy.wait_for_service('sim_world/capture', 120.0)
         cls.robot = rospy.get_param('~robot', 'schunk_lwa')

@@ -13,7 +13,6 @@ import sys
 import threading
 import unittest
 
-import actionlib
 import dynamic_reconfigure.client
 import rospy
 import rostest
@@ -29,6 +28,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.dirname(os.path.dirname(HERE))
 sys.path.insert(0, os.path.join(SOURCE, 'scripts'))
 from grasp_client import read_pcd_xyz, to_cloud  # noqa: E402  (the documented Python example)
+sys.path.insert(0, HERE)
+from goal_client import GoalClient  # noqa: E402  (SimpleActionClient without its lost-result race)
 
 SCENE = os.path.join(SOURCE, 'data', 'demo', 'synthetic_scene.pcd')
 GUARD = rospy.Duration(120.0)  # hang guard only
@@ -41,7 +42,7 @@ _CLIENT = []
 def first_client(cloud, frame='base_link', **fields):
     """The minimal 'first client': only cloud and grasp_frame (plus any extra fields)."""
     if not _CLIENT:  # one client per process (rospy's actionlib warns about several)
-        _CLIENT.append(actionlib.SimpleActionClient('calc_grasps', CalcGraspsAction))
+        _CLIENT.append(GoalClient('calc_grasps', CalcGraspsAction))
         _CLIENT[0].wait_for_server(rospy.Duration(60.0))
     client = _CLIENT[0]
     goal = CalcGraspsGoal(cloud=cloud, grasp_frame=frame, **fields)
@@ -62,8 +63,8 @@ class Defaults(unittest.TestCase):
         rospy.init_node('defaults_test')
         cls.scene = to_cloud(read_pcd_xyz(SCENE), 'base_link')
         cls.table_scene = to_cloud(read_pcd_xyz(SCENE), 'table')
-        cls.detect = actionlib.SimpleActionClient('calc_grasps', CalcGraspsAction)
-        cls.plan = actionlib.SimpleActionClient('plan_grasp', PlanGraspAction)
+        cls.detect = GoalClient('calc_grasps', CalcGraspsAction)
+        cls.plan = GoalClient('plan_grasp', PlanGraspAction)
         assert cls.detect.wait_for_server(rospy.Duration(60.0)), 'no calc_grasps server'
         assert cls.plan.wait_for_server(rospy.Duration(60.0)), 'no plan_grasp server'
         _CLIENT.append(cls.detect)
