@@ -24,25 +24,13 @@ std::uint64_t getUint(const std::string& in, std::size_t at, int bytes) {
     v |= static_cast<std::uint64_t>(static_cast<unsigned char>(in[at + i])) << (8 * i);
   return v;
 }
-std::uint64_t bitsOf(double v) {
-  std::uint64_t b;
-  std::memcpy(&b, &v, sizeof b);
-  return b;
-}
-double doubleOf(std::uint64_t b) {
-  double v;
-  std::memcpy(&v, &b, sizeof v);
-  return v;
-}
-std::uint32_t bitsOf(float v) {
-  std::uint32_t b;
-  std::memcpy(&b, &v, sizeof b);
-  return b;
-}
-float floatOf(std::uint32_t b) {
-  float v;
-  std::memcpy(&v, &b, sizeof v);
-  return v;
+// The bytes of `v` read as a `To` of the same size (std::bit_cast before C++20).
+template <class To, class From>
+To bitCast(From v) {
+  static_assert(sizeof(To) == sizeof(From), "bitCast needs types of one size");
+  To out;
+  std::memcpy(&out, &v, sizeof out);
+  return out;
 }
 
 // Bytes per example after the header: heights, label, five uint8 columns.
@@ -70,7 +58,9 @@ Fingerprint& Fingerprint::add(std::int64_t v) {
   return *this;
 }
 
-Fingerprint& Fingerprint::add(double v) { return add(static_cast<std::int64_t>(bitsOf(v))); }
+Fingerprint& Fingerprint::add(double v) {
+  return add(static_cast<std::int64_t>(bitCast<std::uint64_t>(v)));
+}
 
 Fingerprint& Fingerprint::add(const std::string& v) {
   add(static_cast<std::int64_t>(v.size()));
@@ -134,9 +124,9 @@ void saveExampleCache(const std::string& path, std::uint64_t fingerprint, const 
   putUint(b, static_cast<std::uint32_t>(d.scenes_failed), 4);
   putUint(b, static_cast<std::uint32_t>(d.votes), 4);
   putUint(b, 0, 4);
-  putUint(b, bitsOf(d.judge_seconds), 8);
+  putUint(b, bitCast<std::uint64_t>(d.judge_seconds), 8);
   b.reserve(kHeaderBytes + n * bytesPerExample(w) + kChecksumBytes);
-  for (float h : d.data.heights) putUint(b, bitsOf(h), 4);
+  for (float h : d.data.heights) putUint(b, bitCast<std::uint32_t>(h), 4);
   for (int l : d.data.labels) putUint(b, static_cast<std::uint32_t>(l), 4);
   for (const auto* col : {&d.scene_type, &d.outcome, &d.consistent, &d.success_votes, &d.hard_case})
     b.append(reinterpret_cast<const char*>(col->data()), col->size());
@@ -180,11 +170,11 @@ CacheLoad loadExampleCache(const std::string& path, std::uint64_t fingerprint, J
   d.scenes_ok = static_cast<int>(getUint(b, 32, 4));
   d.scenes_failed = static_cast<int>(getUint(b, 36, 4));
   d.votes = static_cast<int>(getUint(b, 40, 4));
-  d.judge_seconds = doubleOf(getUint(b, 48, 8));
+  d.judge_seconds = bitCast<double>(getUint(b, 48, 8));
   std::size_t at = kHeaderBytes;
   d.data.heights.resize(n * w * w);
   for (float& h : d.data.heights)
-    h = floatOf(static_cast<std::uint32_t>(getUint(b, at, 4))), at += 4;
+    h = bitCast<float>(static_cast<std::uint32_t>(getUint(b, at, 4))), at += 4;
   d.data.labels.resize(n);
   for (int& l : d.data.labels)
     l = static_cast<std::int32_t>(static_cast<std::uint32_t>(getUint(b, at, 4))), at += 4;

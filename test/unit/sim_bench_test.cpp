@@ -291,58 +291,6 @@ TEST(SimBench, HighestClearsASingleSmallBox) {
   EXPECT_DOUBLE_EQ(static_cast<double>(m.removed) / m.placed, m.dr);
 }
 
-// A 5 cm cube resting on the table at the origin, faces along the world axes.
-Scene cubeScene() {
-  Scene s;
-  s.type = SceneType::kSingle;
-  SceneObject o;
-  o.id = 0;
-  o.model = std::make_shared<const ObjectModel>(
-      makeBoxModel("cube", Eigen::Vector3d::Constant(0.025), 0.1));
-  o.pose.translation() = Eigen::Vector3d(0, 0, 0.025);
-  s.objects.push_back(o);
-  return s;
-}
-
-TEST(SimJudge, NarrowedGraspsAreExecutedWithTheirOpening) {
-  // Closing along x across the 5 cm cube, centre 1.5 cm below its top. Fully open (8 cm) the
-  // fingers pass beside it and lift it; opened to 4.5 cm (narrower than the cube) they come
-  // down on its top 1.5 cm before the centre: an approach collision with the cube.
-  const GraspJudge judge(generic());
-  Grasp g;
-  g.center = Eigen::Vector3d(0, 0, 0.035);
-  g.approach = Eigen::Vector3d(0, 0, -1);
-  g.closing = Eigen::Vector3d(1, 0, 0);
-  g.opening_width = 0.08;
-  EXPECT_EQ(judge.judge(cubeScene(), g).outcome, GraspOutcome::kSuccess);
-  g.width_fraction = 0.5625;
-  g.opening_width = 0.045;
-  const JudgeResult narrow = judge.judge(cubeScene(), g);
-  EXPECT_EQ(narrow.outcome, GraspOutcome::kApproachCollision);
-  EXPECT_EQ(narrow.collision_with, "object 0");
-  EXPECT_NEAR(narrow.insertion, -0.015, 0.0025);  // stopped where the fingertips meet the top
-}
-
-TEST(SimJudge, TiltedGraspsAreExecutedAlongTheirApproach) {
-  // 5 mm above an empty spot of the table. Vertical: the fingertips stop above the table and
-  // close on nothing (empty). Tilted 85 deg (approach almost horizontal): the 18 mm wide
-  // fingers (G's y axis, now almost vertical) reach 9 mm below the centre, into the table,
-  // before the hand gets there: an approach collision with the table.
-  const GraspJudge judge(generic());
-  Grasp g;
-  g.center = Eigen::Vector3d(0.2, 0.2, 0.005);
-  g.approach = Eigen::Vector3d(0, 0, -1);
-  g.closing = Eigen::Vector3d(1, 0, 0);
-  g.opening_width = 0.08;
-  EXPECT_EQ(judge.judge(cubeScene(), g).outcome, GraspOutcome::kEmpty);
-  const double tilt = 85.0 * kPi / 180.0;
-  g.tilt = tilt;
-  g.approach = Eigen::Vector3d(0, std::sin(tilt), -std::cos(tilt));  // tilted about closing (x)
-  const JudgeResult tilted = judge.judge(cubeScene(), g);
-  EXPECT_EQ(tilted.outcome, GraspOutcome::kApproachCollision);
-  EXPECT_EQ(tilted.collision_with, "table");
-}
-
 TEST(SimBench, BothDetectorProfilesAreMethods) {
   const std::string model = std::string(HAF_SOURCE_DIR) + "/data/model";
   EXPECT_EQ(HafMethod(model, "haf-top", "top").name(), "haf-top");

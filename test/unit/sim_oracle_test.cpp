@@ -177,7 +177,7 @@ TEST(OracleGrasp, BoxWiderThanTheOpeningIsUngraspable) {
   EXPECT_TRUE(fits.graspable);
 }
 
-// Meant for the MuJoCo judge (issue 13); the Bullet judge may fail some of these.
+// Written for the MuJoCo judge (issue 13).
 TEST(OracleGrasp, MarginalWhenAPerturbedFingerCanReachTheObject) {
   // A 5 x 8 x 6 cm box across its 5 cm side, unrotated: hull corners at (+-25, +-40) mm from
   // the centre, depth 30 mm, perturbations 3 deg / 2 mm:
