@@ -385,6 +385,7 @@ struct Planner::Impl {
     Eigen::Isometry3d pre = Eigen::Isometry3d::Identity();
     std::vector<double> q_pre;
     std::vector<std::vector<double>> straight, lift, path;
+    bool no_joint_path = false;  // OMPL found no path within planning_time (the costly failure)
   };
 
   // Plans one grasp variation from `start`: contact search, pre-grasp IK, straight final
@@ -434,6 +435,7 @@ struct Planner::Impl {
       }
       *why = "no collision-free joint path to the pre-grasp within " +
              std::to_string(params.planning_time) + " s";
+      c->no_joint_path = true;
       return PlanStatus::kNoPath;
     }
     return PlanStatus::kOk;
@@ -536,7 +538,11 @@ struct Planner::Impl {
     PlanStatus worst = PlanStatus::kApproachCollision;  // most informative failure seen
     std::string last_msg;
     for (int gi = 0; gi < graspsTried(req); ++gi) {
+      int path_failures = 0;
       for (std::size_t vi = 0; vi < vars.size(); ++vi) {
+        if (params.max_path_failures_per_grasp > 0 &&
+            path_failures >= params.max_path_failures_per_grasp)
+          break;  // the next grasp: this one's neighbourhood has no joint path
         if (run.term()) {
           const auto s = stopped(run, "");
           return finish(s.first, s.second);
@@ -547,6 +553,7 @@ struct Planner::Impl {
         const PlanStatus st = planVariation(run, start, &c, &why);
         if (st == PlanStatus::kTimeout || st == PlanStatus::kCancelled) return finish(st, why);
         if (st != PlanStatus::kOk) {
+          path_failures += c.no_joint_path;
           res.attempts.push_back({gi, static_cast<int>(vi), st, why});
           if (rank(st) > rank(worst)) worst = st;
           last_msg = "grasp " + std::to_string(gi) + ": " + why;

@@ -55,6 +55,7 @@ const ScalarFields<P>& plannerFields() {
        {"max_joint_jump", &P::max_joint_jump}},
       {{"finger_close_steps", &P::finger_close_steps},
        {"max_grasps", &P::max_grasps},
+       {"max_path_failures_per_grasp", &P::max_path_failures_per_grasp},
        {"ik_restarts", &P::ik_restarts},
        {"ik_max_iterations", &P::ik_max_iterations}},
       {{"random_seed", &P::random_seed}},

@@ -48,6 +48,7 @@ ApproachPlannerConfig toConfig(const ApproachPlannerParameters& p) {
   c.robots_dir = p.robots_dir;
   c.ompl_planner = p.planner.ompl_planner;
   c.planning_time = p.planner.planning_time;
+  c.max_path_failures_per_grasp = p.planner.max_path_failures_per_grasp;
   c.pre_grasp_distance = p.planner.pre_grasp_distance;
   c.lift_height = p.planner.lift_height;
   c.velocity_scale = p.planner.velocity_scale;
@@ -66,6 +67,7 @@ ApproachPlannerParameters fromConfig(const ApproachPlannerConfig& c, ApproachPla
   p.robots_dir = c.robots_dir;
   p.planner.ompl_planner = c.ompl_planner;
   p.planner.planning_time = c.planning_time;
+  p.planner.max_path_failures_per_grasp = c.max_path_failures_per_grasp;
   p.planner.pre_grasp_distance = c.pre_grasp_distance;
   p.planner.lift_height = c.lift_height;
   p.planner.velocity_scale = c.velocity_scale;
@@ -78,9 +80,11 @@ ApproachPlannerParameters fromConfig(const ApproachPlannerConfig& c, ApproachPla
 bool samePlanners(const ApproachPlannerParameters& a, const ApproachPlannerParameters& b) {
   const ApproachPlannerConfig x = toConfig(a), y = toConfig(b);
   return x.robots_dir == y.robots_dir && x.ompl_planner == y.ompl_planner &&
-         x.planning_time == y.planning_time && x.pre_grasp_distance == y.pre_grasp_distance &&
-         x.lift_height == y.lift_height && x.velocity_scale == y.velocity_scale &&
-         x.cartesian_speed == y.cartesian_speed && x.random_seed == y.random_seed;
+         x.planning_time == y.planning_time &&
+         x.max_path_failures_per_grasp == y.max_path_failures_per_grasp &&
+         x.pre_grasp_distance == y.pre_grasp_distance && x.lift_height == y.lift_height &&
+         x.velocity_scale == y.velocity_scale && x.cartesian_speed == y.cartesian_speed &&
+         x.random_seed == y.random_seed;
 }
 
 uint8_t toStatus(planning::PlanStatus s) {
@@ -155,6 +159,8 @@ void ApproachPlannerParameters::validate() const {
   inRange("max_time", max_time, lo.max_time, hi.max_time);
   inRange("max_grasps", max_grasps, lo.max_grasps, hi.max_grasps);
   inRange("planning_time", planner.planning_time, lo.planning_time, hi.planning_time);
+  inRange("max_path_failures_per_grasp", planner.max_path_failures_per_grasp,
+          lo.max_path_failures_per_grasp, hi.max_path_failures_per_grasp);
   inRange("pre_grasp_distance", planner.pre_grasp_distance, lo.pre_grasp_distance,
           hi.pre_grasp_distance);
   inRange("lift_height", planner.lift_height, lo.lift_height, hi.lift_height);
@@ -181,6 +187,7 @@ ApproachPlannerParameters ApproachPlannerParameters::read(const ros::NodeHandle&
   r.get("publish_markers", p.publish_markers);
   r.get("ompl_planner", p.planner.ompl_planner);
   r.get("planning_time", p.planner.planning_time);
+  r.get("max_path_failures_per_grasp", p.planner.max_path_failures_per_grasp);
   r.get("pre_grasp_distance", p.planner.pre_grasp_distance);
   r.get("lift_height", p.planner.lift_height);
   r.get("velocity_scale", p.planner.velocity_scale);

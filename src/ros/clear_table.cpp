@@ -97,6 +97,30 @@ void appendWalls(pcl::PointCloud<pcl::PointXYZ>& cloud, const std::vector<sim::O
   cloud.height = 1;
 }
 
+// The detected grasps (table frame) with those near an earlier failure moved to the end.
+std::vector<GraspMsg> demoteFailed(const std::vector<GraspMsg>& grasps,
+                                   const sim::FailedGrasps& failed) {
+  std::vector<Eigen::Vector3d> centers, closings;
+  for (const auto& g : grasps) {
+    centers.emplace_back(g.center.x, g.center.y, g.center.z);
+    closings.emplace_back(g.closing.x, g.closing.y, g.closing.z);
+  }
+  std::vector<GraspMsg> out;
+  for (const std::size_t i : failed.order(centers, closings)) out.push_back(grasps[i]);
+  return out;
+}
+
+// A grasp that was executed and failed is remembered; a removed object clears the memory.
+void rememberOutcome(const ClearTableAttempt& a, int removed, sim::FailedGrasps* failed) {
+  if (removed > 0) return failed->clear();
+  const auto outcome = static_cast<sim::AttemptOutcome>(a.outcome);
+  if (outcome == sim::AttemptOutcome::kApproachCollision ||
+      outcome == sim::AttemptOutcome::kEmpty || outcome == sim::AttemptOutcome::kSlipped ||
+      outcome == sim::AttemptOutcome::kExecutionError)
+    failed->remember(Eigen::Vector3d(a.grasp.center.x, a.grasp.center.y, a.grasp.center.z),
+                     Eigen::Vector3d(a.grasp.closing.x, a.grasp.closing.y, a.grasp.closing.z));
+}
+
 }  // namespace
 
 ClearTableParameters ClearTableParameters::read(const ros::NodeHandle& pnh, ParamReader* reader) {
@@ -120,6 +144,8 @@ ClearTableParameters ClearTableParameters::read(const ros::NodeHandle& pnh, Para
   r.get("plan_time", p.plan_time);
   r.get("held_width", p.held_width);
   r.get("server_wait", p.server_wait);
+  r.get("failed_grasp_radius", p.failed_grasp_radius);
+  r.get("failed_grasp_angle", p.failed_grasp_angle);
   if (p.robots_dir.empty()) p.robots_dir = HAF_GRASP_DEFAULT_ROBOTS_DIR;
   const std::string limits = sim::TaskLimits{p.max_attempts, p.max_consecutive_failures}.check();
   if (!limits.empty()) throw std::runtime_error("parameter ~" + limits);
@@ -132,6 +158,10 @@ ClearTableParameters ClearTableParameters::read(const ros::NodeHandle& pnh, Para
   if (!(p.detect_time >= 0.0 && p.plan_time >= 0.0))
     throw std::runtime_error("parameters ~detect_time and ~plan_time must be >= 0 s");
   if (!(p.held_width >= 0.0)) throw std::runtime_error("parameter ~held_width must be >= 0 m");
+  if (!(p.failed_grasp_radius >= 0.0 && p.failed_grasp_angle >= 0.0 &&
+        p.failed_grasp_angle <= kPi / 2))
+    throw std::runtime_error(
+        "parameters ~failed_grasp_radius must be >= 0 m and ~failed_grasp_angle in [0, pi/2] rad");
   if (p.table_frame.empty()) throw std::runtime_error("parameter ~table_frame must not be empty");
   return p;
 }
@@ -378,7 +408,8 @@ void ClearTable::executePick(const Task& task, const PlanGraspResult& plan, Clea
     setOutcome(a, sim::AttemptOutcome::kEmpty, "closed on nothing");
 }
 
-ClearTableAttempt ClearTable::runAttempt(const Task& task, const View& view, int index) {
+ClearTableAttempt ClearTable::runAttempt(const Task& task, const View& view, int index,
+                                         const sim::FailedGrasps& failed) {
   ClearTableAttempt a;
   a.index = index;
   a.plan_status = kNotPlanned;
@@ -393,6 +424,7 @@ ClearTableAttempt ClearTable::runAttempt(const Task& task, const View& view, int
     setOutcome(&a, sim::AttemptOutcome::kNoGrasp, why);
     return a;
   }
+  grasps = demoteFailed(grasps, failed);
   t = Clock::now();
   const auto pr = plan(task, view, grasps, &why);
   a.planning_time = static_cast<float>(since(t));
@@ -435,13 +467,14 @@ void ClearTable::execute(const ClearTableGoalConstPtr& goal) {
     return;
   }
   sim::TaskLoop loop(task.limits);
+  sim::FailedGrasps failed({params_.failed_grasp_radius, params_.failed_grasp_angle});
   try {
     View view = capture();
     while (true) {
       result.objects_left = view.objects_left;
       if (const auto stop = loop.beforeAttempt(view.objects_left, server_->isPreemptRequested()))
         return finish(*stop, "stopped before attempt " + std::to_string(loop.attempts()));
-      ClearTableAttempt a = runAttempt(task, view, loop.attempts());
+      ClearTableAttempt a = runAttempt(task, view, loop.attempts(), failed);
       const int before = view.objects_left;
       view = capture();  // the world after the attempt; the next attempt detects on it
       a.objects_left = view.objects_left;
@@ -450,6 +483,7 @@ void ClearTable::execute(const ClearTableGoalConstPtr& goal) {
                               ? std::max(0, before - view.objects_left)
                               : (ok ? 1 : 0);
       const auto stop = loop.afterAttempt(static_cast<sim::AttemptOutcome>(a.outcome), removed);
+      rememberOutcome(a, removed, &failed);
       result.records.push_back(a);
       result.attempts = loop.attempts();
       result.successes = loop.successes();

@@ -2,6 +2,8 @@
 
 #include "haf_grasp/sim/error.hpp"
 
+#include <cmath>
+
 namespace haf_grasp {
 namespace sim {
 
@@ -93,6 +95,34 @@ std::optional<StopReason> TaskLoop::afterAttempt(AttemptOutcome outcome, int rem
   }
   if (++consecutive_ >= limits_.max_consecutive_failures) return StopReason::kFailureLimit;
   return std::nullopt;
+}
+
+void FailedGrasps::remember(const Eigen::Vector3d& center, const Eigen::Vector3d& closing) {
+  if (params_.radius <= 0.0 || !center.allFinite() || !closing.allFinite() || closing.norm() < 1e-9)
+    return;
+  failed_.emplace_back(center, closing.normalized());
+}
+
+bool FailedGrasps::near(const Eigen::Vector3d& center, const Eigen::Vector3d& closing) const {
+  if (closing.norm() < 1e-9) return false;
+  const Eigen::Vector3d axis = closing.normalized();
+  const double min_cos = std::cos(params_.angle);
+  for (const auto& f : failed_)
+    if ((f.first - center).norm() < params_.radius && std::abs(f.second.dot(axis)) >= min_cos)
+      return true;
+  return false;
+}
+
+std::vector<std::size_t> FailedGrasps::order(const std::vector<Eigen::Vector3d>& centers,
+                                             const std::vector<Eigen::Vector3d>& closings) const {
+  if (centers.size() != closings.size())
+    throw SimError(SimErrorCode::kBadInput,
+                   "FailedGrasps::order: centres and closings differ in size");
+  std::vector<std::size_t> first, later;
+  for (std::size_t i = 0; i < centers.size(); ++i)
+    (near(centers[i], closings[i]) ? later : first).push_back(i);
+  first.insert(first.end(), later.begin(), later.end());
+  return first;
 }
 
 }  // namespace sim

@@ -54,13 +54,46 @@ TEST(HafPlanCli, CenterSceneBringsAnOffCentreSceneIntoReach) {
   ASSERT_TRUE(std::filesystem::exists(cloud))
       << "missing " << cloud << ": the shared data (HAF_SHARED_DIR, set by cmake) is needed";
   const std::string dir = scratchDir("haf_plan_cli_test");
-  const auto far = runCommand(kBin + " " + cloud + " --robot kuka_lwr --top 2", dir);
+  // --top 10: which of the best grasps have a collision-free gripper pose depends on the model
+  // (the MuJoCo-label model's best two on pcd8 put a finger on the neighbouring bar); what this
+  // test checks is the reach, before and after --center-scene.
+  const auto far = runCommand(kBin + " " + cloud + " --robot kuka_lwr --top 10", dir);
   EXPECT_EQ(far.code, 11) << far.err;  // no_ik: out of reach
   EXPECT_EQ(nlohmann::json::parse(far.out).at("status"), "no_ik");
   const auto centred =
-      runCommand(kBin + " " + cloud + " --robot kuka_lwr --top 2 --center-scene", dir);
+      runCommand(kBin + " " + cloud + " --robot kuka_lwr --top 10 --center-scene", dir);
   ASSERT_EQ(centred.code, 0) << centred.err;
   const auto t = nlohmann::json::parse(centred.out).at("table_from_input");
   EXPECT_NEAR(t.at(3).get<double>(), -0.33, 0.05);  // x shift
   EXPECT_NEAR(t.at(7).get<double>(), -0.52, 0.05);  // y shift
+}
+
+// Two fixed grasps on table1_kinect for the KUKA: the first (on the object at (0.27, 0.07) m) has
+// IK but no collision-free joint path; the second is plannable. After
+// max_path_failures_per_grasp (2) variations without an OMPL path, the planner moves on: the
+// second grasp is planned within the 10 s budget. Trying all 18 variations of the first at
+// planning_time 1 s each ran out of the budget (timeout, exit 4) before the fix.
+TEST(HafPlanCli, AnUnreachableFirstGraspGivesWayToTheNext) {
+  ASSERT_TRUE(std::filesystem::exists(kCloud))
+      << "missing " << kCloud << ": the shared data (HAF_SHARED_DIR, set by cmake) is needed";
+  const std::string dir = scratchDir("haf_plan_cli_test");
+  auto grasp = [](double x, double y, double z) {
+    return "{\"score\": 1, \"center\": [" + std::to_string(x) + ", " + std::to_string(y) + ", " +
+           std::to_string(z) + "], \"finger_points\": [[" + std::to_string(x - 0.05) + ", " +
+           std::to_string(y) + ", " + std::to_string(z) + "], [" + std::to_string(x + 0.05) + ", " +
+           std::to_string(y) + ", " + std::to_string(z) +
+           "]], \"approach\": [0, 0, -1], \"closing\": [1, 0, 0], \"opening_width\": 0.1}";
+  };
+  writeFile(dir, "two.json",
+            "{\"grasps\": [" + grasp(0.2731, 0.0661, 0.0707) + ", " +
+                grasp(0.1431, 0.2261, 0.1280) + "]}");
+  const auto r =
+      runCommand(kBin + " " + kCloud + " --robot kuka_lwr --grasps " + dir + "/two.json", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("grasp_index"), 1);
+  int path_failures = 0;
+  for (const auto& a : j.at("attempts"))
+    path_failures += a.at("grasp") == 0 && a.at("status") == "no_path";
+  EXPECT_EQ(path_failures, 2) << r.out;
 }

@@ -223,3 +223,27 @@ int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }
+
+TEST(SimWorldTask, FailedGraspsAreDemotedNotDropped) {
+  FailedGrasps failed;  // 2 cm, 20 degrees
+  const Eigen::Vector3d x(1, 0, 0), y(0, 1, 0);
+  const std::vector<Eigen::Vector3d> centers{
+      {0, 0, 0.1}, {0.015, 0, 0.1}, {0.025, 0, 0.1}, {0, 0, 0.1}};
+  // grasp 1 is 1.5 cm from the failure, grasp 2 is 2.5 cm away, grasp 3 turned by 90 degrees.
+  const std::vector<Eigen::Vector3d> closings{x, -x, x, y};
+  EXPECT_EQ(failed.order(centers, closings), (std::vector<std::size_t>{0, 1, 2, 3}));
+  failed.remember(Eigen::Vector3d(0, 0, 0.1), x);
+  EXPECT_TRUE(failed.near(centers[1], -x));  // the closing axis counts mod pi
+  const double c19 = std::cos(19 * kPi / 180), s19 = std::sin(19 * kPi / 180);
+  const double c21 = std::cos(21 * kPi / 180), s21 = std::sin(21 * kPi / 180);
+  EXPECT_TRUE(failed.near(centers[0], Eigen::Vector3d(c19, s19, 0)));
+  EXPECT_FALSE(failed.near(centers[0], Eigen::Vector3d(c21, s21, 0)));
+  EXPECT_EQ(failed.order(centers, closings), (std::vector<std::size_t>{2, 3, 0, 1}));
+  failed.clear();
+  EXPECT_EQ(failed.size(), 0u);
+  EXPECT_EQ(failed.order(centers, closings), (std::vector<std::size_t>{0, 1, 2, 3}));
+  FailedGrasps off(FailedGrasps::Parameters{0.0, 0.3});
+  off.remember(Eigen::Vector3d(0, 0, 0.1), x);
+  EXPECT_EQ(off.size(), 0u);
+  EXPECT_THROW(failed.order(centers, {x}), SimError);
+}

@@ -46,6 +46,12 @@ struct PlannerParameters {
   double roll_step = 15.0 * kPi / 180.0;  ///< [rad] roll varied by +-roll_step/2
   bool try_flipped_roll = true;           ///< also try roll + pi (symmetric parallel gripper)
   int max_grasps = 10;                    ///< ranked grasps tried (<= 0: all)
+  /// Variations of one grasp that may fail because OMPL found no joint path within
+  /// planning_time (the expensive failure) before the next grasp is tried (<= 0: no limit).
+  /// Neighbouring variations reach the same region of the workspace, so after two such failures
+  /// the rest rarely plan, and 18 variations x planning_time would spend a whole budget on one
+  /// grasp.
+  int max_path_failures_per_grasp = 2;
 
   // --- inverse kinematics ---
   int ik_restarts = 16;                 ///< random seeds after the given seed(s) (fixed RNG seed)

@@ -47,6 +47,9 @@ struct ClearTableParameters {
   std::vector<double> basket_size = {0.34, 0.34, 0.12};
   double basket_wall = 0.02, basket_margin = 0.02;
   double detect_time = 0.0, plan_time = 0.0, held_width = 0.005, server_wait = 30.0;
+  /// Grasps near one that failed since the last removed object are tried last
+  /// (sim::FailedGrasps): [m] centre distance (0 = off) and [rad] closing-axis angle.
+  double failed_grasp_radius = 0.02, failed_grasp_angle = 20.0 * kPi / 180.0;
 
   /// @throw std::runtime_error naming the parameter if it has the wrong type or is invalid.
   static ClearTableParameters read(const ros::NodeHandle& pnh, ParamReader* reader = nullptr);
@@ -86,7 +89,8 @@ class ClearTable {
   std::string taskFromGoal(const ClearTableGoal& goal, Task* task) const;
   /// @throw std::runtime_error if the world cannot be captured.
   View capture();
-  ClearTableAttempt runAttempt(const Task& task, const View& view, int index);
+  ClearTableAttempt runAttempt(const Task& task, const View& view, int index,
+                               const sim::FailedGrasps& failed);
   bool detect(const Task& task, const View& view, std::vector<GraspMsg>* grasps, std::string* why);
   PlanGraspResultConstPtr plan(const Task& task, const View& view,
                                const std::vector<GraspMsg>& grasps, std::string* why);

@@ -6,8 +6,11 @@
 
 #include "haf_grasp/sim/grasp_judge.hpp"
 
+#include <Eigen/Core>
+
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace haf_grasp {
 namespace sim {
@@ -67,6 +70,35 @@ class TaskLoop {
  private:
   TaskLimits limits_;
   int attempts_ = 0, successes_ = 0, removed_ = 0, consecutive_ = 0;
+};
+
+/// The grasps that failed since an object was last removed. Detection on an unchanged scene
+/// returns the same ranking, so without it the task repeats one failing grasp until the failure
+/// limit. order() puts the grasps that are not near a failed one first; the near ones follow,
+/// both in rank order (demoted, not dropped: a pushed object may become graspable there).
+struct FailedGraspParameters {
+  double radius = 0.02;               ///< [m] centres closer than this are near (0: off)
+  double angle = 20.0 * kPi / 180.0;  ///< [rad] closing axes (mod pi) within this are near
+};
+
+class FailedGrasps {
+ public:
+  using Parameters = FailedGraspParameters;
+  FailedGrasps() = default;
+  explicit FailedGrasps(Parameters params) : params_(params) {}
+  /// Remembers a failed grasp (any frame, the same for every call).
+  void remember(const Eigen::Vector3d& center, const Eigen::Vector3d& closing);
+  /// Forgets all: call when an object was removed (the scene has changed).
+  void clear() { failed_.clear(); }
+  bool near(const Eigen::Vector3d& center, const Eigen::Vector3d& closing) const;
+  /// Indices into the ranked grasps, not-near first, each group in rank order.
+  std::vector<std::size_t> order(const std::vector<Eigen::Vector3d>& centers,
+                                 const std::vector<Eigen::Vector3d>& closings) const;
+  std::size_t size() const { return failed_.size(); }
+
+ private:
+  Parameters params_;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> failed_;  // centre, unit closing
 };
 
 }  // namespace sim
