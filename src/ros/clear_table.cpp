@@ -397,15 +397,10 @@ void ClearTable::executePick(const Task& task, const PlanGraspResult& plan, Clea
   const StepOutcome drop = commandGripper(gripper_client_, task.robot.max_opening_width);
   a->execution_time = static_cast<float>(since(t));
   if (!drop.ok) return fail("drop", drop.message);
-  if (collision)
-    setOutcome(a, sim::AttemptOutcome::kApproachCollision, close.message);
-  else if (a->width_lifted > params_.held_width)
-    setOutcome(a, sim::AttemptOutcome::kSuccess,
-               "held at " + std::to_string(a->width_lifted) + " m");
-  else if (a->width_closed > params_.held_width)
-    setOutcome(a, sim::AttemptOutcome::kSlipped, "lost in the lift");
-  else
-    setOutcome(a, sim::AttemptOutcome::kEmpty, "closed on nothing");
+  if (collision) return setOutcome(a, sim::AttemptOutcome::kApproachCollision, close.message);
+  const sim::GripperReading reading{plan.open_width, a->width_closed, a->width_lifted};
+  const sim::AttemptOutcome outcome = sim::pickOutcome(reading, params_.held_width);
+  setOutcome(a, outcome, sim::describePick(outcome, reading));
 }
 
 ClearTableAttempt ClearTable::runAttempt(const Task& task, const View& view, int index,

@@ -3,6 +3,7 @@
 #include "haf_grasp/sim/error.hpp"
 
 #include <cmath>
+#include <sstream>
 
 namespace haf_grasp {
 namespace sim {
@@ -95,6 +96,26 @@ std::optional<StopReason> TaskLoop::afterAttempt(AttemptOutcome outcome, int rem
   }
   if (++consecutive_ >= limits_.max_consecutive_failures) return StopReason::kFailureLimit;
   return std::nullopt;
+}
+
+AttemptOutcome pickOutcome(const GripperReading& r, double held_width) {
+  if (!(r.closed < r.open - kNotClosedMargin)) return AttemptOutcome::kEmpty;
+  if (r.lifted > held_width) return AttemptOutcome::kSuccess;
+  if (r.closed > held_width) return AttemptOutcome::kSlipped;
+  return AttemptOutcome::kEmpty;
+}
+
+std::string describePick(AttemptOutcome outcome, const GripperReading& r) {
+  std::ostringstream s;
+  if (outcome == AttemptOutcome::kSuccess)
+    s << "held at " << r.lifted << " m";
+  else if (outcome == AttemptOutcome::kSlipped)
+    s << "lost in the lift";
+  else if (!(r.closed < r.open - kNotClosedMargin))
+    s << "the fingers did not close (" << r.closed << " m at the " << r.open << " m opening)";
+  else
+    s << "closed on nothing";
+  return s.str();
 }
 
 void FailedGrasps::remember(const Eigen::Vector3d& center, const Eigen::Vector3d& closing) {

@@ -247,3 +247,21 @@ TEST(SimWorldTask, FailedGraspsAreDemotedNotDropped) {
   EXPECT_EQ(off.size(), 0u);
   EXPECT_THROW(failed.order(centers, {x}), SimError);
 }
+
+TEST(SimWorldTask, PickOutcomeFromTheGripperAlone) {
+  const double held = 0.005;
+  // Closed on a 3 cm object and still held after the lift.
+  EXPECT_EQ(pickOutcome({0.08, 0.03, 0.03}, held), AttemptOutcome::kSuccess);
+  EXPECT_EQ(describePick(AttemptOutcome::kSuccess, {0.08, 0.03, 0.03}), "held at 0.03 m");
+  // Closed on it, lost in the lift.
+  EXPECT_EQ(pickOutcome({0.08, 0.03, 0.0}, held), AttemptOutcome::kSlipped);
+  // Closed on nothing.
+  EXPECT_EQ(pickOutcome({0.08, 0.0, 0.0}, held), AttemptOutcome::kEmpty);
+  EXPECT_EQ(describePick(AttemptOutcome::kEmpty, {0.08, 0.0, 0.0}), "closed on nothing");
+  // Still at the opening (0.5 mm below it): the fingers never closed, nothing is held.
+  EXPECT_EQ(pickOutcome({0.0899, 0.0894, 0.0894}, held), AttemptOutcome::kEmpty);
+  EXPECT_EQ(describePick(AttemptOutcome::kEmpty, {0.0899, 0.0894, 0.0894}),
+            "the fingers did not close (0.0894 m at the 0.0899 m opening)");
+  // 1.5 mm below the opening: closed on an object almost as wide as the opening.
+  EXPECT_EQ(pickOutcome({0.0899, 0.0884, 0.0884}, held), AttemptOutcome::kSuccess);
+}

@@ -72,6 +72,21 @@ class TaskLoop {
   int attempts_ = 0, successes_ = 0, removed_ = 0, consecutive_ = 0;
 };
 
+/// What the gripper's width told after a pick (no approach collision): [m] the commanded pre-grasp
+/// opening, the width after closing and the width after the lift.
+struct GripperReading {
+  double open = 0.0, closed = 0.0, lifted = 0.0;
+};
+/// [m] a closed width this near the opening: the fingers never closed.
+constexpr double kNotClosedMargin = 0.001;
+/// From the gripper alone, as on a real robot: kEmpty if the fingers never closed (closed width
+/// within kNotClosedMargin of the opening, e.g. a planned contact width equal to the opening) or
+/// closed to <= held_width; kSuccess if still open wider than held_width after the lift;
+/// kSlipped if something was between the fingers after closing but not after the lift.
+AttemptOutcome pickOutcome(const GripperReading& r, double held_width);
+/// The attempt's one-line message for that outcome ("held at 0.027 m", "lost in the lift", ...).
+std::string describePick(AttemptOutcome outcome, const GripperReading& r);
+
 /// The grasps that failed since an object was last removed. Detection on an unchanged scene
 /// returns the same ranking, so without it the task repeats one failing grasp until the failure
 /// limit. order() puts the grasps that are not near a failed one first; the near ones follow,
