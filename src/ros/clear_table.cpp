@@ -114,9 +114,7 @@ std::vector<GraspMsg> demoteFailed(const std::vector<GraspMsg>& grasps,
 void rememberOutcome(const ClearTableAttempt& a, int removed, sim::FailedGrasps* failed) {
   if (removed > 0) return failed->clear();
   const auto outcome = static_cast<sim::AttemptOutcome>(a.outcome);
-  if (outcome == sim::AttemptOutcome::kApproachCollision ||
-      outcome == sim::AttemptOutcome::kEmpty || outcome == sim::AttemptOutcome::kSlipped ||
-      outcome == sim::AttemptOutcome::kExecutionError)
+  if (sim::isFailure(outcome) && outcome != sim::AttemptOutcome::kNoPlan)  // an executed grasp
     failed->remember(Eigen::Vector3d(a.grasp.center.x, a.grasp.center.y, a.grasp.center.z),
                      Eigen::Vector3d(a.grasp.closing.x, a.grasp.closing.y, a.grasp.closing.z));
 }

@@ -98,8 +98,12 @@ std::optional<StopReason> TaskLoop::afterAttempt(AttemptOutcome outcome, int rem
   return std::nullopt;
 }
 
+namespace {
+bool fingersClosed(const GripperReading& r) { return r.closed < r.open - kNotClosedMargin; }
+}  // namespace
+
 AttemptOutcome pickOutcome(const GripperReading& r, double held_width) {
-  if (!(r.closed < r.open - kNotClosedMargin)) return AttemptOutcome::kEmpty;
+  if (!fingersClosed(r)) return AttemptOutcome::kEmpty;
   if (r.lifted > held_width) return AttemptOutcome::kSuccess;
   if (r.closed > held_width) return AttemptOutcome::kSlipped;
   return AttemptOutcome::kEmpty;
@@ -111,7 +115,7 @@ std::string describePick(AttemptOutcome outcome, const GripperReading& r) {
     s << "held at " << r.lifted << " m";
   else if (outcome == AttemptOutcome::kSlipped)
     s << "lost in the lift";
-  else if (!(r.closed < r.open - kNotClosedMargin))
+  else if (!fingersClosed(r))
     s << "the fingers did not close (" << r.closed << " m at the " << r.open << " m opening)";
   else
     s << "closed on nothing";
