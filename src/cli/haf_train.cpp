@@ -6,6 +6,8 @@
 //   haf_train model --out DIR [--quick] [--seed S] [--objects MESH_DIR] [--gripper YAML]
 //                   [--train-scenes N] [--test-scenes N] [--bench-rounds N] [--work DIR] [--threads
 //                   N]
+//                   [--search-scenes N] [--search-test-scenes N]  (scenes judged at full-search
+//                   hypotheses, for the search model and its test; 0 = no search model)
 //                   [--reuse-examples]  (judged examples cached in --work by an earlier run)
 //                   [--features N] [--max-correlation PERCENT] [--max-shaf PERCENT]
 //                   [--selection-pool N]
@@ -190,7 +192,8 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   bool quick = false, reuse = false;
   double focused = -1, max_corr = -1, max_shaf = -1;
   long features = -1, pool = -1, max_train = -1;
-  long seed = 1, train_scenes = -1, test_scenes = -1, bench_rounds = -1, threads = 0,
+  long seed = 1, train_scenes = -1, test_scenes = -1, search_scenes = -1,
+       search_test_scenes = -1, bench_rounds = -1, threads = 0,
        prefilter_scenes = -1, votes = -1, hard = -1, views = -1;
   std::string split, camera;
   std::vector<std::pair<std::string, std::string>> bench_models;
@@ -215,6 +218,10 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
       train_scenes = parseInt(a, value(), 2, 1000000);
     else if (a == "--test-scenes")
       test_scenes = parseInt(a, value(), 2, 1000000);
+    else if (a == "--search-scenes")
+      search_scenes = parseInt(a, value(), 0, 1000000);
+    else if (a == "--search-test-scenes")
+      search_test_scenes = parseInt(a, value(), 0, 1000000);
     else if (a == "--bench-rounds")
       bench_rounds = parseInt(a, value(), 0, 100000);
     else if (a == "--prefilter-scenes")
@@ -260,15 +267,20 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   p.use_cache = reuse;
   p.gripper_path =
       gripper == std::string(HAF_SOURCE_DIR) + "/" + default_gripper ? default_gripper : gripper;
-  p.train_data.gripper = p.test_data.gripper = sim::loadGripper(gripper);
+  p.train_data.gripper = p.test_data.gripper = p.search_data.gripper =
+      p.search_test_data.gripper = sim::loadGripper(gripper);
   if (train_scenes > 0) p.train_data.scenes = static_cast<int>(train_scenes);
   if (test_scenes > 0) p.test_data.scenes = static_cast<int>(test_scenes);
+  if (search_scenes >= 0) p.search_data.scenes = static_cast<int>(search_scenes);
+  if (search_test_scenes >= 0) p.search_test_data.scenes = static_cast<int>(search_test_scenes);
   if (max_corr > 0) p.max_correlation = max_corr;
   if (max_shaf >= 0) p.max_shaf_fraction = max_shaf;
   if (features > 0) p.features = static_cast<int>(features);
   if (pool > 0) p.selection_pool = static_cast<int>(pool);
   if (max_train > 0) p.train.max_train = static_cast<int>(max_train);
-  if (focused >= 0) p.train_data.focused_fraction = p.test_data.focused_fraction = focused;
+  if (focused >= 0)
+    p.train_data.focused_fraction = p.test_data.focused_fraction =
+        p.search_data.focused_fraction = p.search_test_data.focused_fraction = focused;
   if (bench_rounds >= 0) p.bench_rounds = static_cast<int>(bench_rounds);
   if (prefilter_scenes >= 0) p.prefilter_scenes = static_cast<int>(prefilter_scenes);
   if (votes > 0 && votes % 2 == 0) throw UsageError("--votes must be odd");
@@ -277,7 +289,8 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   if (!split.empty())
     p.split_votes = split == "drop" ? PipelineParameters::SplitVotes::kDrop
                                     : PipelineParameters::SplitVotes::kDownWeight;
-  for (JudgedDatasetParameters* d : {&p.train_data, &p.test_data}) {
+  for (JudgedDatasetParameters* d :
+       {&p.train_data, &p.test_data, &p.search_data, &p.search_test_data}) {
     if (votes > 0) d->votes = static_cast<int>(votes);
     if (hard >= 0) d->hard_case_fraction = hard / 100.0;
     if (views > 0) d->views = static_cast<int>(views);

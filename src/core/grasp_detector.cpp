@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <fstream>
 #include <mutex>
 #include <thread>
 
@@ -298,11 +299,39 @@ GraspDetector::GraspDetector(FeatureSet features, std::shared_ptr<const Classifi
                                 " features, feature set has " + std::to_string(features_.size()));
 }
 
+GraspDetector::GraspDetector(WindowModel vertical, WindowModel search, DetectorParameters params)
+    : GraspDetector(std::move(vertical.features), std::move(vertical.classifier),
+                    std::move(params)) {
+  if (!search.classifier) throw std::invalid_argument("GraspDetector: no search classifier");
+  if (search.classifier->featureCount() != search.features.size())
+    throw std::invalid_argument("GraspDetector: search classifier expects " +
+                                std::to_string(search.classifier->featureCount()) +
+                                " features, its feature set has " +
+                                std::to_string(search.features.size()));
+  if (search.features.window() != features_.window())
+    throw std::invalid_argument("GraspDetector: search model window " +
+                                std::to_string(search.features.window()) + " != " +
+                                std::to_string(features_.window()));
+  search_ = std::make_shared<const WindowModel>(std::move(search));
+}
+
+namespace {
+WindowModel loadWindowModel(const std::string& dir, bool use_prefilter) {
+  const ModelFiles files = ModelFiles::inFolder(dir);
+  WindowModel m{FeatureSet::load(files.features), nullptr};
+  m.classifier = loadClassifier(files, m.features.size(), use_prefilter);
+  return m;
+}
+}  // namespace
+
 GraspDetector GraspDetector::fromModelDir(const std::string& model_dir, DetectorParameters params) {
-  const ModelFiles files = ModelFiles::inFolder(model_dir);
-  FeatureSet features = FeatureSet::load(files.features);
-  auto classifier = loadClassifier(files, features.size(), params.use_prefilter);
-  return GraspDetector(std::move(features), std::move(classifier), std::move(params));
+  WindowModel vertical = loadWindowModel(model_dir, params.use_prefilter);
+  const std::string search_dir = model_dir + "/search";
+  if (!std::ifstream(ModelFiles::inFolder(search_dir).features).good())
+    return GraspDetector(std::move(vertical.features), std::move(vertical.classifier),
+                         std::move(params));
+  WindowModel search = loadWindowModel(search_dir, params.use_prefilter);
+  return GraspDetector(std::move(vertical), std::move(search), std::move(params));
 }
 
 std::vector<Hypothesis> GraspDetector::hypotheses() const {
@@ -408,8 +437,11 @@ HypothesisGrids GraspDetector::run(const Prepared& prep, const Hypothesis& h,
   if (cpu_ms) (*cpu_ms)["grid"] += msSince(t0);
 
   out.windows_classified = static_cast<int>(out.grid.windows.size());
+  const bool vertical_open = h.tilt == 0.0 && h.width_fraction == 1.0;
+  const FeatureSet& features = search_ && !vertical_open ? search_->features : features_;
+  const Classifier& classifier = search_ && !vertical_open ? *search_->classifier : *classifier_;
   WindowScores scores(out.grid, wp.window, &out.decision);
-  scores.classify(features_, *classifier_, cpu_ms);
+  scores.classify(features, classifier, cpu_ms);
 
   // Weighting (eq. 5) and picks. Windows whose value is provisional (a two-stage classifier's
   // first stage rejected them) around each pick (its eq. 5 neighbourhood) get their final value,
@@ -423,7 +455,7 @@ HypothesisGrids GraspDetector::run(const Prepared& prep, const Hypothesis& h,
   std::vector<Pick> picks;
   do {
     picks = weightAndPick(scores.indicator(), scores.margin(), kernel_, pp, &out.evaluation);
-  } while (scores.settleAround(picks, kernel_, *classifier_));
+  } while (scores.settleAround(picks, kernel_, classifier));
   for (const Pick& pk : picks)
     out.picks.push_back(graspAt(out.grid, h, pk, kernel_.total(), params_.max_opening_width));
   if (cpu_ms) (*cpu_ms)["weighting"] += msSince(t0);

@@ -7,13 +7,16 @@
 namespace haf_grasp {
 namespace sim {
 
-HafMethod::HafMethod(const std::string& model_dir, std::string name, const std::string& profile)
+HafMethod::HafMethod(const std::string& model_dir, std::string name, const std::string& profile,
+                     double max_opening)
     : name_(std::move(name)) {
   if (profile != "top" && profile != "full")
     throw std::invalid_argument("HafMethod: unknown profile '" + profile + "' (top, full)");
+  if (!(max_opening >= 0.0)) throw std::invalid_argument("HafMethod: max_opening must be >= 0");
   DetectorParameters params =
       profile == "full" ? DetectorParameters::full() : DetectorParameters::top();
   params.threads = 1;
+  if (max_opening > 0.0) params.max_opening_width = max_opening;
   detector_ = std::make_unique<GraspDetector>(GraspDetector::fromModelDir(model_dir, params));
 }
 

@@ -91,6 +91,14 @@ std::uint64_t examplesFingerprint(const JudgedDatasetParameters& d, std::uint64_
   f.add(j.max_close_time).add(j.lift_height).add(j.lift_speed).add(j.hold_time);
   f.add(j.held_height).add(j.time_step).add(std::int64_t{j.solver_iterations});
   f.add(std::int64_t{j.noslip_iterations}).add(j.impratio);
+  // Added after the vertical-only datasets: enters only when enabled, so their caches stay valid.
+  if (d.search_fraction > 0.0) {
+    f.add(std::string("search")).add(d.search_fraction);
+    f.add(static_cast<std::int64_t>(d.search_tilts.size()));
+    for (double t : d.search_tilts) f.add(t);
+    f.add(static_cast<std::int64_t>(d.search_widths.size()));
+    for (double w : d.search_widths) f.add(w);
+  }
   return f.value();
 }
 

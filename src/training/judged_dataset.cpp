@@ -182,9 +182,18 @@ JudgedDataset oneScene(const sim::ObjectSet& objects, sim::SceneType type, HardC
   const int f0 = std::clamp(
       f1 - std::max(1, static_cast<int>(std::ceil(p.gripper.finger_thickness / p.grid.cell_size))),
       0, f1);
+  const std::vector<Hypothesis> search = searchHypotheses(p);
   for (int k = 0; k < p.rolls_per_scene; ++k) {
     Hypothesis h;
     h.roll = rng.uniform(0.0, kPi);
+    // Drawn only when enabled, so the vertical-only datasets (and their caches) stay the same.
+    if (p.search_fraction > 0.0 && !search.empty() && rng.uniform() < p.search_fraction) {
+      const Hypothesis& s = search[static_cast<std::size_t>(
+          rng.uniformInt(0, static_cast<int>(search.size()) - 1))];
+      h.tilt = s.tilt;
+      h.width_fraction = s.width_fraction;
+      if (h.tilt > 0.0) h.roll = rng.uniform(0.0, 2.0 * kPi);
+    }
     const WindowGrid grid = buildWindowGrid(pts, area, h, p.grid);
     if (grid.windows.empty()) continue;
     std::vector<int> focused, all(grid.windows.size());
@@ -215,15 +224,9 @@ JudgedDataset oneScene(const sim::ObjectSet& objects, sim::SceneType type, HardC
     draw(focused, n_focus);
     while (static_cast<int>(chosen.size()) < p.judged_per_roll && !all.empty()) draw(all, 1);
 
-    const Eigen::Vector3d closing(std::cos(h.roll), std::sin(h.roll), 0.0);
     for (int idx : chosen) {
       const Window& win = grid.windows[static_cast<std::size_t>(idx)];
-      Grasp g;
-      g.center = win.center;
-      g.approach = Eigen::Vector3d(0, 0, -1);
-      g.closing = closing;
-      g.roll = h.roll;
-      g.opening_width = p.gripper.max_opening;
+      const Grasp g = windowGrasp(grid, win, h, p.gripper.max_opening);
       const auto t0 = std::chrono::steady_clock::now();
       const VoteResult v = judgeWithVotes(scene, g, p, judge, rng);
       out.judge_seconds +=
@@ -243,6 +246,32 @@ JudgedDataset oneScene(const sim::ObjectSet& objects, sim::SceneType type, HardC
 }
 
 }  // namespace
+
+std::vector<Hypothesis> searchHypotheses(const JudgedDatasetParameters& p) {
+  std::vector<Hypothesis> out;
+  for (double t : p.search_tilts)
+    for (double f : p.search_widths)
+      if (t > 0.0 || f < 1.0) out.push_back({0.0, t, f});
+  return out;
+}
+
+Grasp windowGrasp(const WindowGrid& grid, const Window& win, const Hypothesis& h,
+                  double max_opening) {
+  const Eigen::Matrix3d rot = grid.table_from_grasp.linear();
+  Grasp g;
+  g.center = win.center;
+  // Vertical: the exact axes (bit-identical to the vertical-only labels of earlier datasets).
+  g.approach = h.tilt == 0.0 ? Eigen::Vector3d(0, 0, -1) : Eigen::Vector3d(rot.col(2) * -1.0);
+  g.closing = h.tilt == 0.0 ? Eigen::Vector3d(std::cos(h.roll), std::sin(h.roll), 0.0)
+                            : Eigen::Vector3d(rot.col(0));
+  g.roll = h.roll;
+  g.tilt = h.tilt;
+  g.width_fraction = h.width_fraction;
+  g.opening_width = h.width_fraction * max_opening;
+  g.finger_points = {g.center - 0.5 * g.opening_width * g.closing,
+                     g.center + 0.5 * g.opening_width * g.closing};
+  return g;
+}
 
 Grasp perturbed(const Grasp& g, double shift, double angle, sim::Rng& rng) {
   Grasp out = g;
@@ -308,6 +337,17 @@ JudgedDataset generateJudgedDataset(const sim::ObjectSet& procedural, const sim:
         "generateJudgedDataset: rolls_per_scene and judged_per_roll must be >= 1");
   if (p.votes < 1 || p.votes % 2 == 0 || p.votes > 255)
     throw std::invalid_argument("generateJudgedDataset: votes must be odd, in [1, 255]");
+  if (!(p.search_fraction >= 0.0 && p.search_fraction <= 1.0))
+    throw std::invalid_argument("generateJudgedDataset: search_fraction must be in [0, 1]");
+  for (double t : p.search_tilts)
+    if (!(t >= 0.0 && t < kPi / 2))
+      throw std::invalid_argument("generateJudgedDataset: search_tilts must be in [0, 90) deg");
+  for (double f : p.search_widths)
+    if (!(f > 0.0 && f <= 1.0))
+      throw std::invalid_argument("generateJudgedDataset: search_widths must be in (0, 1]");
+  if (p.search_fraction > 0.0 && searchHypotheses(p).empty())
+    throw std::invalid_argument(
+        "generateJudgedDataset: search_fraction > 0 needs a tilt > 0 or a width < 1");
   const bool have_meshes = meshes && !meshes->models.empty();
   const sim::GraspJudge judge(p.gripper, p.judge);
   const sim::DepthSensor sensor;

@@ -129,6 +129,17 @@ PipelineParameters PipelineParameters::full() {
   p.train_data.views = 1;
   p.test_data = p.train_data;
   p.test_data.scenes = 100;
+  // The search model: windows of the full search's tilted and narrowed grids. Without it
+  // `haf-full` ranks hypotheses the SVM has never seen (100-round benchmark: 22.6 / 11.1 /
+  // 17.7 % GSR against haf-top's 39.8 / 37.8 / 53.4 %). Their windows added to the shipped
+  // model's training set instead cost haf-top 8.7 / 6.7 points on piles / packed scenes (and
+  // 4 points of vertical test accuracy), hence a second model.
+  p.search_data = p.train_data;
+  p.search_data.scenes = 120;
+  p.search_data.search_fraction = 1.0;
+  p.search_test_data = p.test_data;
+  p.search_test_data.scenes = 30;
+  p.search_test_data.search_fraction = 1.0;
   p.candidates.count = 75000;
   p.candidates.shaf_fraction = 0.05;
   // 100, not the paper's 300: detection cost is support vectors x features, and the core's
@@ -174,6 +185,12 @@ PipelineParameters PipelineParameters::quick() {
   p.train_data.views = 2;
   p.test_data = p.train_data;
   p.test_data.scenes = 16;
+  p.search_data = p.train_data;
+  p.search_data.scenes = 8;
+  p.search_data.search_fraction = 1.0;
+  p.search_test_data = p.test_data;
+  p.search_test_data.scenes = 4;
+  p.search_test_data.search_fraction = 1.0;
   p.candidates.count = 70000;
   p.candidates.shaf_fraction = 0.05;
   p.features = 40;
@@ -244,6 +261,7 @@ PrefilterReport fitPrefilter(const PipelineParameters& p, const sim::ObjectSet& 
 struct Examples {
   sim::ObjectSet procedural, mesh_train, mesh_test;
   JudgedDataset train_raw, test_raw;
+  JudgedDataset search_raw, search_test_raw;  ///< full-search windows (the search model)
 };
 
 // 1. Judged examples: procedural objects plus (optionally) a mesh folder split by object.
@@ -258,6 +276,14 @@ Examples judgeExamples(const PipelineParameters& p, const std::string& work_dir,
                              work_dir, p.use_cache, log, "training");
   e.test_raw = judgedCached(e.procedural, &e.mesh_test, p.test_data, p.seed + 1000003, p.mesh_dir,
                             work_dir, p.use_cache, log, "test");
+  if (p.search_data.scenes > 0) {
+    e.search_raw = judgedCached(e.procedural, &e.mesh_train, p.search_data, p.seed + 2000003,
+                                p.mesh_dir, work_dir, p.use_cache, log, "search");
+    if (p.search_test_data.scenes > 0)
+      e.search_test_raw =
+          judgedCached(e.procedural, &e.mesh_test, p.search_test_data, p.seed + 3000005,
+                       p.mesh_dir, work_dir, p.use_cache, log, "search_test");
+  }
   return e;
 }
 
@@ -486,14 +512,16 @@ std::vector<BenchScore> benchmark(const PipelineParameters& p, const Examples& e
   const sim::GraspJudge judge(p.train_data.gripper, p.train_data.judge);
   const sim::DepthSensor sensor;
   std::vector<std::shared_ptr<const sim::GraspMethod>> methods;
-  for (const std::string& profile : p.bench_profiles)
-    methods.push_back(std::make_shared<sim::HafMethod>(out_dir, "haf-" + profile, profile));
-  for (const auto& m : p.bench_models)
-    methods.push_back(std::make_shared<sim::HafMethod>(m.second, m.first, "top"));
   const double opening = p.train_data.gripper.max_opening;
+  for (const std::string& profile : p.bench_profiles)
+    methods.push_back(
+        std::make_shared<sim::HafMethod>(out_dir, "haf-" + profile, profile, opening));
+  for (const auto& m : p.bench_models)
+    methods.push_back(std::make_shared<sim::HafMethod>(m.second, m.first, "top", opening));
   for (const std::string& b : p.bench_baselines) {
     if (b == "raw_heights_svm")
-      methods.push_back(std::make_shared<sim::HafMethod>(work_dir + "/raw_heights", b));
+      methods.push_back(
+          std::make_shared<sim::HafMethod>(work_dir + "/raw_heights", b, "top", opening));
     else if (b == "highest")
       methods.push_back(std::make_shared<sim::HighestTopGrasp>(opening));
     else if (b == "random")
@@ -522,6 +550,42 @@ std::vector<BenchScore> benchmark(const PipelineParameters& p, const Examples& e
   return out;
 }
 
+// The search model: the shipped model's stages (balance, augmentation, selection, SVM, first
+// stage) on the training plus full-search windows, into out_dir/search; both models on the
+// held-out full-search windows.
+void trainSearchModel(const PipelineParameters& p, const Examples& e, const std::string& out_dir,
+                      std::ostream& log, PipelineReport& rep) {
+  Examples both = e;
+  both.train_raw.append(e.search_raw);
+  const Splits sp = makeSplits(p, both);
+  PipelineParameters ps = p;
+  ps.feature_counts = {p.features};  // no Tables 3/4 for it: only the shipped features
+  const Selection sel = selectFeatures(ps, sp.train, log);
+  const FeatureSet selected = subset(sel.cand, sel.best, p.candidates.window);
+  const std::string dir = out_dir + "/search";
+  log << "haf_train: training the search model (" << sel.best.size() << " features, "
+      << sp.train_bal.data.size() << " balanced windows)\n"
+      << std::flush;
+  rep.search_model = trainAndTest("search model", sp.train, sp.test.data, selected, p.train, dir,
+                                  sp.source, &sp.test_all.data);
+  rep.search_selection = summariseSelection(sel, rep.search_model);
+  if (p.prefilter_scenes > 0) {
+    int scenes = 0;
+    rep.search_prefilter = fitPrefilter(p, e.procedural, e.mesh_train, selected, dir, scenes);
+  }
+  if (e.search_test_raw.data.size() == 0) return;
+  const JudgedDataset t = balanced(e.search_test_raw, p.seed + 3, true);
+  rep.search_test_examples = static_cast<int>(t.data.size());
+  if (t.data.size() == 0) return;
+  const FeatureSet shipped = FeatureSet::load(ModelFiles::inFolder(out_dir).features);
+  const ModelFiles fs = ModelFiles::inFolder(out_dir), fq = ModelFiles::inFolder(dir);
+  rep.search_test_shipped =
+      evaluate(SvmClassifier(fs.model, fs.range, shipped.size()),
+               computeFeatures(t.data, shipped), t.data.labels);
+  rep.search_test_search = evaluate(SvmClassifier(fq.model, fq.range, selected.size()),
+                                    computeFeatures(t.data, selected), t.data.labels);
+}
+
 }  // namespace
 
 PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out_dir,
@@ -530,12 +594,14 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
   const auto t0 = Clock::now();
   PipelineParameters p = pin;
   p.train_data.threads = p.test_data.threads = p.train.threads = p.threads;
+  p.search_data.threads = p.search_test_data.threads = p.threads;
   if (p.features < 1) throw std::runtime_error("features must be >= 1");
   if (p.feature_counts.empty()) throw std::runtime_error("feature_counts must not be empty");
   std::filesystem::create_directories(out_dir);
   std::filesystem::create_directories(work_dir);
   std::filesystem::remove(
       ModelFiles::inFolder(out_dir).prefilter);  // a stale first stage must not be used
+  std::filesystem::remove_all(out_dir + "/search");  // nor a stale search model
   PipelineReport rep;
   rep.params = p;
   rep.command_line = command_line;
@@ -543,6 +609,9 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
   const Examples ex = judgeExamples(p, work_dir, log);
   rep.train_data = summarise(ex.train_raw, static_cast<int>(ex.mesh_train.models.size()));
   rep.test_data = summarise(ex.test_raw, static_cast<int>(ex.mesh_test.models.size()));
+  rep.search_data = summarise(ex.search_raw, static_cast<int>(ex.mesh_train.models.size()));
+  rep.search_test_data =
+      summarise(ex.search_test_raw, static_cast<int>(ex.mesh_test.models.size()));
   rep.train_examples_judged = rep.train_data.judged;
   rep.train_scenes = ex.train_raw.scenes_ok;
   rep.test_scenes = ex.test_raw.scenes_ok;
@@ -578,6 +647,7 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
 
   evaluateTables(p, sp, sel, selected, work_dir, log, rep);
   breakdowns(sp, selected, out_dir, rep);
+  if (ex.search_raw.data.size() > 0) trainSearchModel(p, ex, out_dir, log, rep);
   rep.bench = benchmark(p, ex, out_dir, work_dir, log);
   rep.minutes = minutesSince(t0);
   writeReport(rep, out_dir);

@@ -168,6 +168,22 @@ void writeLabels(std::ostream& md, const PipelineReport& rep) {
     md << " " << kSceneNames[t] << " "
        << rep.train_data.scene_type_windows[static_cast<std::size_t>(t)];
   md << ".\n\n";
+  if (rep.search_data.judged > 0) {
+    const JudgedDatasetParameters& sd = p.search_data;
+    md << "Full-search windows: " << rep.search_data.judged << " windows ("
+       << rep.search_data.successes << " successes, " << rep.search_data.unanimous
+       << " unanimous) of " << rep.search_data.scenes
+       << " further training scenes, judged at hypotheses of the detector's `full` search in "
+       << pct(sd.search_fraction) << " of their rolls (tilt and width fraction drawn among";
+    for (double t : sd.search_tilts) md << " " << fixed(t * 180 / kPi, 0) << "°";
+    md << " ×";
+    for (double w : sd.search_widths) md << " " << fixed(w, 2);
+    md << ", without the vertical fully open one): the grid of that hypothesis, the grasp the "
+          "detector outputs for it (tilted approach, narrowed opening). They train the search "
+          "model (below), not the shipped one; held out: "
+       << rep.search_test_data.judged << " windows (" << rep.search_test_data.successes
+       << " successes) of " << rep.search_test_data.scenes << " test scenes.\n\n";
+  }
 }
 
 void writeHardCases(std::ostream& md, const PipelineReport& rep) {
@@ -358,6 +374,40 @@ void writeBench(std::ostream& md, const PipelineReport& rep) {
   md << "\n![GSR per scene type and method (table order)](report_bench_gsr.png)\n";
 }
 
+void writeSearchModel(std::ostream& md, const PipelineReport& rep) {
+  if (rep.search_model.support_vectors == 0) return;
+  const ModelScore& m = rep.search_model;
+  const SelectionSummary& s = rep.search_selection;
+  md << "\n## Search model (search/: the tilted and narrowed hypotheses)\n\n"
+     << "The detector classifies the windows of the `full` search's tilted (tilt > 0) and "
+        "narrowed (width fraction < 1) hypotheses with the model in search/, the vertical, fully "
+        "open ones with the shipped model above. The search model is built by the same stages "
+        "(balance, augmentation, F-score, decorrelated selection, grouped CV, first stage) on "
+        "the training windows plus the full-search windows.\n\n"
+     << "| item | value |\n|---|---|\n"
+     << "| selected | " << s.selected << " (" << s.shaf << " SHAF), F-score " << fixed(s.f_min, 3)
+     << " .. " << fixed(s.f_max, 3) << " |\n"
+     << "| SVM | RBF, C = " << m.c << ", gamma = " << m.gamma << " (CV accuracy "
+     << pct(m.cv_accuracy) << ", " << m.train_examples << " training rows) |\n"
+     << "| support vectors | " << m.support_vectors << " |\n"
+     << "| accuracy on the vertical test split (the shipped model: "
+     << pct(rep.model.test.accuracy()) << ") | " << pct(m.test.accuracy()) << " |\n";
+  if (rep.search_prefilter.calibration_windows > 0)
+    md << "| its first stage | passes " << pct(rep.search_prefilter.recall) << " of "
+       << rep.search_prefilter.calibration_positives << " graspable calibration windows, rejects "
+       << pct(rep.search_prefilter.rejected) << " |\n";
+  if (rep.search_test_examples > 0) {
+    const Metrics &a = rep.search_test_shipped, &b = rep.search_test_search;
+    md << "\nOn " << rep.search_test_examples
+       << " balanced unanimous held-out full-search windows (test scenes and meshes):\n\n"
+       << "| model | accuracy | precision | recall |\n|---|---|---|---|\n"
+       << "| shipped (vertical windows only) | " << pct(a.accuracy()) << " | "
+       << pct(a.precision()) << " | " << pct(a.recall()) << " |\n"
+       << "| search model | " << pct(b.accuracy()) << " | " << pct(b.precision()) << " | "
+       << pct(b.recall()) << " |\n";
+  }
+}
+
 void writeManifest(const PipelineReport& rep, const std::string& out_dir) {
   const PipelineParameters& p = rep.params;
   std::ofstream man(out_dir + "/MANIFEST.md");
@@ -396,6 +446,17 @@ void writeManifest(const PipelineReport& rep, const std::string& out_dir) {
       << pct(rep.model.test.precision()) << " / " << pct(rep.model.test.recall()) << " / "
       << pct(rep.model.test.f1()) << " |\n"
       << "| raw-heights SVM test accuracy | " << pct(rep.raw_heights.test.accuracy()) << " |\n"
+      << "| search model (search/: tilted and narrowed hypotheses) | "
+      << (rep.search_model.support_vectors > 0
+              ? std::to_string(rep.search_selection.selected) + " features, " +
+                    std::to_string(rep.search_model.support_vectors) + " support vectors, " +
+                    std::to_string(rep.search_data.judged) + " full-search training windows" +
+                    (rep.search_test_examples > 0
+                         ? ", held-out full-search accuracy " +
+                               pct(rep.search_test_search.accuracy()) + " (shipped model " +
+                               pct(rep.search_test_shipped.accuracy()) + ")"
+                         : std::string()) : std::string("none"))
+      << " |\n"
       << "| wall time | " << fixed(rep.minutes, 1) << " min |\n\n"
       << "Labels: the physics grasp judge (MuJoCo, src/sim/grasp_judge.cpp) executes the grasp the "
          "detector would output for each window, and perturbed copies of it; majority success => "
@@ -416,6 +477,7 @@ void writeReport(const PipelineReport& rep, const std::string& out_dir) {
   writeModel(md, rep);
   writeTable2(md, rep);
   writeTables345(md, rep);
+  writeSearchModel(md, rep);
   writeBench(md, rep);
   if (!md) throw std::runtime_error(out_dir + "/report.md: cannot write");
   writeManifest(rep, out_dir);

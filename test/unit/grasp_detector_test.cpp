@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <thread>
 
@@ -381,7 +382,88 @@ class CountingStage : public Classifier {
   std::shared_ptr<const Classifier> inner_;
 };
 
+// The same decision for every row.
+class ConstantStage : public Classifier {
+ public:
+  ConstantStage(int d, double value) : d_(d), value_(value) {}
+  int featureCount() const override { return d_; }
+  void decide(const FeatureRows& raw, Eigen::VectorXd& out) const override {
+    out.setConstant(raw.rows(), value_);
+  }
+
+ private:
+  int d_;
+  double value_;
+};
+
+// Every classified window's decision in `g` (NaN cells are skipped windows).
+std::vector<float> decisions(const HypothesisGrids& g) {
+  std::vector<float> out;
+  for (int r = 0; r < g.decision.rows(); ++r)
+    for (int c = 0; c < g.decision.cols(); ++c)
+      if (std::isfinite(g.decision(r, c))) out.push_back(g.decision(r, c));
+  return out;
+}
+
 }  // namespace
+
+// A search model classifies exactly the tilted or narrowed hypotheses: the vertical model
+// says +1 everywhere, the search model -1, so every window of a vertical, fully open grid is
+// +1 and every window of a tilted (20 deg) or half-open grid -1.
+TEST(GraspDetector, SearchModelClassifiesTheTiltedAndNarrowedHypotheses) {
+  const GraspDetector plain = detector();
+  const int d = plain.features().size();
+  DetectorParameters p = DetectorParameters::full();
+  p.threads = 1;
+  const GraspDetector two({plain.features(), std::make_shared<ConstantStage>(d, 1.0)},
+                          {plain.features(), std::make_shared<ConstantStage>(d, -1.0)}, p);
+  ASSERT_NE(two.searchFeatures(), nullptr);
+  const auto scene = boxScene(0.025, 0.075, 0.06, 0.0);
+  const double deg = kPi / 180.0;
+  struct Case {
+    Hypothesis h;
+    float expected;
+  };
+  for (const Case& c : {Case{{0.0, 0.0, 1.0}, 1.0f}, Case{{30 * deg, 0.0, 1.0}, 1.0f},
+                        Case{{0.0, 20 * deg, 1.0}, -1.0f}, Case{{0.0, 0.0, 0.5}, -1.0f},
+                        Case{{90 * deg, 40 * deg, 1.0 / 3.0}, -1.0f}}) {
+    const std::vector<float> v = decisions(two.evaluate(scene, c.h));
+    ASSERT_FALSE(v.empty()) << c.h.tilt << " " << c.h.width_fraction;
+    for (float x : v) ASSERT_EQ(x, c.expected) << c.h.tilt << " " << c.h.width_fraction;
+  }
+  // Only +1 windows can be picked: every grasp of the full search is vertical and fully open.
+  const DetectionResult r = two.detect(scene);
+  ASSERT_FALSE(r.grasps.empty());
+  for (const Grasp& g : r.grasps) {
+    EXPECT_EQ(g.tilt, 0.0);
+    EXPECT_EQ(g.width_fraction, 1.0);
+  }
+}
+
+// fromModelDir takes <dir>/search/ as the search model when it is there, and names a broken file.
+TEST(GraspDetector, ModelFolderSearchSubfolderIsLoadedOrRefusedByName) {
+  EXPECT_EQ(detector().searchFeatures() == nullptr,
+            !std::filesystem::exists(kModelDir + "/search/features.txt"));
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / "haf_search_model_test").string();
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir + "/search");
+  for (const char* f : {"features.txt", "range.txt", "model.svm"}) {
+    std::filesystem::copy_file(kModelDir + "/" + f, dir + "/" + f);
+    std::filesystem::copy_file(kModelDir + "/" + f, dir + "/search/" + f);
+  }
+  const GraspDetector two = GraspDetector::fromModelDir(dir, DetectorParameters::full());
+  ASSERT_NE(two.searchFeatures(), nullptr);
+  EXPECT_EQ(two.searchFeatures()->size(), two.features().size());
+  std::ofstream(dir + "/search/model.svm") << "not a model\n";
+  try {
+    GraspDetector::fromModelDir(dir, DetectorParameters::full());
+    ADD_FAILURE() << "a broken search/model.svm was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("search/model.svm"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
 
 // The cascade re-check loop on a constructed case (no shared data): a first stage stricter than
 // the full model leaves graspable windows provisional; the search asks the full model for the

@@ -312,6 +312,30 @@ TEST(SimBench, BothDetectorProfilesAreMethods) {
   const auto& s = j.at("methods");
   EXPECT_EQ(s[0].at("attempts"), s[1].at("attempts"));
   EXPECT_EQ(s[0].at("successes"), s[1].at("successes"));
+  EXPECT_THROW(HafMethod(model, "x", "top", -0.01), std::invalid_argument);
+}
+
+// The detector's openings are fractions of the judged gripper's (eq. 7): the generic 8 cm hand
+// opens to 8, 4 or 2.67 cm, never to fractions of the detector's 10 cm default.
+TEST(SimBench, FullProfileOpeningsAreFractionsOfTheJudgedGripper) {
+  const std::string out = tempDir("bench_full_openings");
+  const CliRun r = run(
+      "bench --scene pile --objects procedural --objects-per-scene 4 --rounds 2 --seed 5 "
+      "--method haf-full --out " +
+      out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(out + "/results.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  int grasps = 0;
+  for (const auto& round : j.at("rounds"))
+    for (const auto& g : round.at("grasps")) {
+      ++grasps;
+      const double w = g.at("opening_width");
+      EXPECT_TRUE(std::abs(w - 0.08) < 1e-9 || std::abs(w - 0.04) < 1e-9 ||
+                  std::abs(w - 0.08 / 3) < 1e-9)
+          << w;
+    }
+  EXPECT_GT(grasps, 0);
 }
 
 TEST(SimCli, HeldOutEveryKeepsEveryKthMesh) {

@@ -91,6 +91,18 @@ TEST(ExamplesFingerprint, FollowsEveryLabelParameterNotThreads) {
   q = p;
   q.gripper.closing_force += 1;
   EXPECT_NE(examplesFingerprint(q, 1, ""), base);
+  // The full-search draws: off, their lists do not matter (vertical-only caches stay valid).
+  q = p;
+  q.search_widths = {0.5};
+  EXPECT_EQ(examplesFingerprint(q, 1, ""), base);
+  q.search_fraction = 1.0;
+  const std::uint64_t search = examplesFingerprint(q, 1, "");
+  EXPECT_NE(search, base);
+  q.search_widths = {0.25};
+  EXPECT_NE(examplesFingerprint(q, 1, ""), search);
+  q.search_widths = {0.5};
+  q.search_tilts = {0.0, 0.2};
+  EXPECT_NE(examplesFingerprint(q, 1, ""), search);
 }
 
 TEST(ExampleCache, RoundTripKeepsEveryField) {

@@ -292,6 +292,103 @@ TEST(JudgedDataset, EvenOrZeroVotesAreRefused) {
   }
 }
 
+TEST(JudgedDataset, SearchHypothesesAreTheFullSearchWithoutTheVerticalOpenOne) {
+  JudgedDatasetParameters p;  // tilts 0, 20, 40 deg x widths 1, 1/2, 1/3
+  const std::vector<Hypothesis> h = searchHypotheses(p);
+  ASSERT_EQ(h.size(), 8u);
+  for (const Hypothesis& x : h) EXPECT_TRUE(x.tilt > 0.0 || x.width_fraction < 1.0);
+  p.search_tilts = {0.0};
+  p.search_widths = {1.0};
+  EXPECT_TRUE(searchHypotheses(p).empty());
+}
+
+TEST(JudgedDataset, WindowGraspOfATiltedNarrowedHypothesis) {
+  // A flat 30 x 30 cm plate 5 cm high; roll 90 deg (closing along table y), tilt 20 deg about
+  // the closing axis, half the 8 cm opening: approach (-+sin 20, 0, -cos 20), 4 cm opening, the
+  // fingers 2 cm either side of the centre along y.
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = -60; i <= 60; ++i)
+    for (int j = -60; j <= 60; ++j) pts.emplace_back(0.0025f * i, 0.0025f * j, 0.05f);
+  SearchArea area;
+  area.size = Eigen::Vector2d(0.3, 0.3);
+  area.zmax = 0.05;
+  const double deg = kPi / 180.0;
+  const Hypothesis h{90 * deg, 20 * deg, 0.5};
+  const WindowGrid grid = buildWindowGrid(pts, area, h, WindowGridParameters());
+  ASSERT_FALSE(grid.windows.empty());
+  const Window& win = grid.windows[grid.windows.size() / 2];
+  const Grasp g = windowGrasp(grid, win, h, 0.08);
+  EXPECT_NEAR(std::abs(g.approach.x()), std::sin(20 * deg), 1e-9);
+  EXPECT_NEAR(g.approach.y(), 0.0, 1e-9);
+  EXPECT_NEAR(g.approach.z(), -std::cos(20 * deg), 1e-9);
+  EXPECT_NEAR(g.closing.x(), 0.0, 1e-9);
+  EXPECT_NEAR(std::abs(g.closing.y()), 1.0, 1e-9);
+  EXPECT_NEAR(g.closing.z(), 0.0, 1e-9);
+  EXPECT_NEAR(g.opening_width, 0.04, 1e-12);
+  EXPECT_NEAR(g.tilt, 20 * deg, 1e-12);
+  EXPECT_DOUBLE_EQ(g.width_fraction, 0.5);
+  EXPECT_TRUE(g.center.isApprox(win.center));
+  EXPECT_NEAR((g.finger_points[1] - g.finger_points[0]).norm(), 0.04, 1e-12);
+  // Vertical and fully open: the exact axes of the vertical-only datasets.
+  const Hypothesis v{0.3, 0.0, 1.0};
+  const WindowGrid vg = buildWindowGrid(pts, area, v, WindowGridParameters());
+  ASSERT_FALSE(vg.windows.empty());
+  const Grasp gv = windowGrasp(vg, vg.windows.front(), v, 0.08);
+  EXPECT_EQ(gv.approach, Eigen::Vector3d(0, 0, -1));
+  EXPECT_EQ(gv.closing, Eigen::Vector3d(std::cos(0.3), std::sin(0.3), 0.0));
+  EXPECT_DOUBLE_EQ(gv.opening_width, 0.08);
+}
+
+TEST(JudgedDataset, NarrowedSearchGraspsAreJudgedAtTheirOpening) {
+  // The scene of SmallBoxCentredIsPositiveWideBoxIsNot (a 5 x 5 cm box, fully open grasps
+  // succeed). Every roll at a third of the 8 cm opening (2.7 cm < 5 cm): no grasp can close
+  // around the box, so no window may be a success; the narrowed grid also changes the heights.
+  JudgedDatasetParameters p;
+  p.scenes = 4;
+  p.mix = SceneMix{1, 0, 0, 0, 0};
+  p.rolls_per_scene = 2;
+  p.judged_per_roll = 4;
+  p.focused_fraction = 1.0;
+  sim::ObjectSet small;
+  small.models = {std::make_shared<const sim::ObjectModel>(
+      sim::makeBoxModel("small", Eigen::Vector3d(0.025, 0.025, 0.04), 0.2))};
+  const JudgedDataset open = generateJudgedDataset(small, nullptr, p, 11);
+  p.search_fraction = 1.0;
+  p.search_tilts = {0.0};
+  p.search_widths = {1.0 / 3.0};
+  const JudgedDataset narrow = generateJudgedDataset(small, nullptr, p, 11);
+  ASSERT_GT(open.data.positives(), 0);
+  ASSERT_GT(narrow.data.size(), 0u);
+  EXPECT_EQ(narrow.data.positives(), 0);
+  EXPECT_NE(narrow.data.heights, open.data.heights);
+}
+
+TEST(JudgedDataset, BadSearchParametersAreRefused) {
+  const sim::ObjectSet objects = sim::ObjectSet::fromSpec("procedural:box");
+  auto refused = [&](const JudgedDatasetParameters& p) {
+    EXPECT_THROW(generateJudgedDataset(objects, nullptr, p, 1), std::invalid_argument);
+  };
+  JudgedDatasetParameters base;
+  base.scenes = 1;
+  JudgedDatasetParameters p = base;
+  p.search_fraction = 1.5;
+  refused(p);
+  p = base;
+  p.search_fraction = -0.1;
+  refused(p);
+  p = base;
+  p.search_tilts = {kPi / 2};
+  refused(p);
+  p = base;
+  p.search_widths = {0.0};
+  refused(p);
+  p = base;
+  p.search_fraction = 0.5;  // nothing but the vertical, fully open hypothesis to draw
+  p.search_tilts = {0.0};
+  p.search_widths = {1.0};
+  refused(p);
+}
+
 TEST(JudgedDataset, HardCaseScenesAreTaggedAndWideBoxesNeverSucceed) {
   // Every scene a hard case: each example carries its case; the case decides the scene type
   // (small object on a box: stacked; basket wall: basket; the others: a single object); a box
@@ -395,9 +492,25 @@ TEST(Pipeline, QuickProfileBeatsChanceAndShipsALoadableModel) {
                         "Table 2", "Tables 3/4", "Table 5", "Section 5.2", "haf-full"})
     EXPECT_NE(report.find(s), std::string::npos) << s;
   EXPECT_GT(r.train_data.judge_calls, r.train_data.judged);
+  // The full-search scenes: judged, the search model trained on them into search/, both
+  // models scored on the held-out ones, all named in the report.
+  EXPECT_GT(r.search_data.judged, 0);
+  EXPECT_GT(r.search_test_data.judged, 0);
+  EXPECT_NE(report.find("Full-search windows: " + std::to_string(r.search_data.judged)),
+            std::string::npos);
+  EXPECT_GT(r.search_model.support_vectors, 0);
+  EXPECT_EQ(r.search_selection.selected, p.features);
+  for (const char* f : {"features.txt", "range.txt", "model.svm"})
+    EXPECT_TRUE(std::filesystem::exists(out + "/search/" + f)) << f;
+  EXPECT_NE(report.find("## Search model"), std::string::npos);
+  EXPECT_GT(r.search_test_examples, 0);
+  EXPECT_EQ(r.search_test_search.tp + r.search_test_search.fp + r.search_test_search.tn +
+                r.search_test_search.fn,
+            r.search_test_examples);
   // The detector loads the trained folder and finds grasps on the project's demo scene.
   const GraspDetector det = GraspDetector::fromModelDir(out, DetectorParameters::top());
   EXPECT_EQ(det.features().size(), p.features);
+  ASSERT_NE(det.searchFeatures(), nullptr);
   const auto cloud = loadCloud(std::string(HAF_SOURCE_DIR) + "/data/demo/synthetic_scene.pcd");
   EXPECT_FALSE(det.detect(cloud).grasps.empty());
 }

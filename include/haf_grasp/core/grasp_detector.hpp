@@ -134,6 +134,12 @@ struct DetectionResult {
 /// not hold up the search. A callback that throws stops the search; detect() rethrows.
 using ProgressCallback = std::function<void(int done, int total, double best_score)>;
 
+/// A feature set and the classifier of its feature vectors.
+struct WindowModel {
+  FeatureSet features;
+  std::shared_ptr<const Classifier> classifier;
+};
+
 /// The HAF/SHAF grasp detector. Immutable after construction; detect() may be called from
 /// several threads.
 class GraspDetector {
@@ -142,9 +148,15 @@ class GraspDetector {
   ///        parameters are invalid.
   GraspDetector(FeatureSet features, std::shared_ptr<const Classifier> classifier,
                 DetectorParameters params);
+  /// With a second model for the hypotheses of the search that are tilted or narrowed
+  /// (tilt > 0 or width_fraction < 1); the vertical, fully open ones keep the first.
+  /// @throw std::invalid_argument as above, or if the two window sizes differ.
+  GraspDetector(WindowModel vertical, WindowModel search, DetectorParameters params);
 
   /// Loads features.txt, range.txt and model.svm from `model_dir`, and prefilter.svm as the
-  /// first stage of a CascadeClassifier when it exists and params.use_prefilter is set.
+  /// first stage of a CascadeClassifier when it exists and params.use_prefilter is set. When
+  /// `model_dir`/search/ holds such a folder too, it is the model of the tilted and narrowed
+  /// hypotheses (the search model).
   /// @throw std::runtime_error naming the file and problem.
   static GraspDetector fromModelDir(const std::string& model_dir, DetectorParameters params);
 
@@ -162,6 +174,8 @@ class GraspDetector {
 
   const DetectorParameters& parameters() const { return params_; }
   const FeatureSet& features() const { return features_; }
+  /// The search model's features, or nullptr when all hypotheses use features().
+  const FeatureSet* searchFeatures() const { return search_ ? &search_->features : nullptr; }
   std::vector<Hypothesis> hypotheses() const;
 
  private:
@@ -172,6 +186,7 @@ class GraspDetector {
 
   FeatureSet features_;
   std::shared_ptr<const Classifier> classifier_;
+  std::shared_ptr<const WindowModel> search_;  ///< null: features_ / classifier_ everywhere
   DetectorParameters params_;
   WeightingKernel kernel_;
 };

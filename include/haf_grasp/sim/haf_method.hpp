@@ -17,10 +17,13 @@ class HafMethod : public GraspMethod {
   /// profile @p profile ("top": vertical grasps, fully open; "full": the 7-D search with tilts
   /// and narrowed openings), single-threaded (the benchmark already runs rounds in parallel).
   /// The grasps go to the judge as the detector outputs them (approach, closing, opening).
+  /// @p max_opening [m] is the judged gripper's full opening (the detector's
+  /// max_opening_width: a width fraction f opens to f x max_opening, eq. 7); 0 keeps the
+  /// detector's default.
   /// @throw std::runtime_error naming the model file and the problem; std::invalid_argument
-  ///        for an unknown profile.
+  ///        for an unknown profile or a negative opening.
   explicit HafMethod(const std::string& model_dir, std::string name = "haf",
-                     const std::string& profile = "top");
+                     const std::string& profile = "top", double max_opening = 0.0);
   ~HafMethod() override;
   std::string name() const override { return name_; }
   /// The cloud is passed in the world (table) frame, z up, table at z = 0, NaNs removed.

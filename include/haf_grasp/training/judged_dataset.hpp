@@ -4,7 +4,8 @@
 // the table (world) frame, build the detector's own height grid for several rolls
 // (buildWindowGrid, so training sees exactly what detection sees), pick candidate windows,
 // turn each into the grasp the detector would output for it (centre = window centre on the
-// top surface, vertical approach, closing axis = roll, fully open) and let GraspJudge execute
+// top surface, vertical approach, closing axis = roll, fully open; or, for search_fraction of
+// the rolls, a tilted and/or narrowed hypothesis of the `full` search) and let GraspJudge execute
 // it in MuJoCo. success => +1, anything else (approach collision, empty, slipped) => -1.
 // With votes > 1 the grasp is judged again under small perturbations (centre, roll, tilt) and
 // the label is the majority; a window whose votes are split is marked (not unanimous).
@@ -66,6 +67,14 @@ struct JudgedDatasetParameters {
   double vote_shift = 0.002;        ///< [m] perturbation of the centre, uniform in [-s, s] per axis
   double vote_angle = 0.0524;       ///< [rad] (3 deg) of the roll and the approach tilt, uniform
   double hard_case_fraction = 0.0;  ///< share of scenes that are one of the six HardCase scenes
+  /// Share of the (scene, roll) draws that judge a hypothesis of the detector's `full` search
+  /// instead of the vertical, fully open one: a (tilt, width fraction) drawn uniformly among
+  /// search_tilts x search_widths without (0, 1), a roll in [0, 2 pi) when tilted. The grid is
+  /// built for that hypothesis (buildWindowGrid) and the judge executes the grasp the detector
+  /// would output for it (tilted approach, narrowed opening). 0 = vertical and fully open only.
+  double search_fraction = 0.0;
+  std::vector<double> search_tilts{0.0, 0.3490658503988659, 0.6981317007977318};  ///< [rad]
+  std::vector<double> search_widths{1.0, 0.5, 1.0 / 3.0};  ///< of the maximum opening
   double search_half = 0.25;        ///< [m] windows inside [-h, h]^2 of the table
   WindowGridParameters grid;        ///< the detector's grid (1 cm cells, 14 x 14 windows)
   sim::GripperParameters gripper;   ///< the hand that executes the grasps (fully open)
@@ -95,6 +104,16 @@ struct VoteResult {
   int label() const { return 2 * successes > votes ? 1 : -1; }  ///< the majority
   bool unanimous() const { return successes == 0 || successes == votes; }
 };
+
+/// The hypotheses search_fraction draws from: search_tilts x search_widths without the
+/// vertical, fully open one (roll 0; the roll is drawn per use).
+std::vector<Hypothesis> searchHypotheses(const JudgedDatasetParameters& params);
+
+/// The grasp the detector outputs for window @p win of @p grid, built for hypothesis @p h
+/// (GraspDetector's choice): the window centre, approach = grasp-frame -z and closing axis =
+/// grasp-frame x in the table frame, opening = h.width_fraction x @p max_opening.
+Grasp windowGrasp(const WindowGrid& grid, const Window& win, const Hypothesis& h,
+                  double max_opening);
 
 /// @p g moved uniformly by up to +-@p shift per axis, its closing axis turned by up to
 /// +-@p angle about the vertical and its approach tilted by up to +-@p angle about a random

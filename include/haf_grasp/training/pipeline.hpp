@@ -27,6 +27,15 @@ struct PipelineParameters {
   std::uint64_t seed = 1;
   JudgedDatasetParameters train_data;  ///< training scenes (seeds derived from seed)
   JudgedDatasetParameters test_data;   ///< test scenes (seeds derived from seed + 1000003)
+  /// The search model (model folder's search/, the detector's classifier of the tilted and
+  /// narrowed hypotheses): trained like the shipped model on the training windows plus these
+  /// extra training scenes judged at hypotheses of the `full` search (seeds derived from
+  /// seed + 2000003, training meshes), so it sees tilted and narrowed grids. scenes = 0: no
+  /// search model (the shipped model classifies every hypothesis).
+  JudgedDatasetParameters search_data = noSearchData();
+  /// Held-out full-search windows (test meshes, seeds from seed + 3000005): both models'
+  /// accuracy on them in the report. scenes = 0: none.
+  JudgedDatasetParameters search_test_data = noSearchData();
   std::string mesh_dir;                ///< optional object folder (YCB); empty = procedural only
   int mesh_test_every = 4;   ///< every k-th mesh object (by name) is used for testing only
   std::string gripper_path;  ///< for the MANIFEST (the gripper itself is in train_data)
@@ -74,6 +83,11 @@ struct PipelineParameters {
   /// parameter that determines them); off for the shipped model's from-scratch run.
   bool use_cache = false;
 
+  static JudgedDatasetParameters noSearchData() {
+    JudgedDatasetParameters d;
+    d.scenes = 0;
+    return d;
+  }
   /// <= 60 min on 2 cores: the shipped model.
   static PipelineParameters full();
   /// <= 3 min on 2 cores: the whole pipeline at small scale (what the tests run).
@@ -134,6 +148,15 @@ struct PipelineReport {
   PipelineParameters params;
   std::string command_line;
   DataSummary train_data, test_data;
+  DataSummary search_data, search_test_data;  ///< the full-search windows (judged = 0: none)
+  /// The search model (support_vectors 0: none), trained on the training and search windows;
+  /// its `test` is on the vertical test split, like the shipped model's.
+  ModelScore search_model;
+  SelectionSummary search_selection;
+  PrefilterReport search_prefilter;
+  /// Balanced unanimous held-out full-search windows: the shipped model and the search model.
+  Metrics search_test_shipped, search_test_search;
+  int search_test_examples = 0;
   int train_examples_judged = 0, train_examples_balanced = 0, train_examples_augmented = 0;
   int train_split_windows = 0;  ///< split-vote windows among the judged training windows
   int test_examples = 0, test_positives = 0, test_all_examples = 0;

@@ -262,7 +262,8 @@ int cmdBench(const Args& a) {
       try {
         methods.push_back(
             std::make_shared<HafMethod>(a.get("model", std::string(HAF_SOURCE_DIR) + "/data/model"),
-                                        m, m == "haf-full" ? "full" : "top"));
+                                        m, m == "haf-full" ? "full" : "top",
+                                        judge.gripper().max_opening));
       } catch (const std::exception& e) {
         throw SimError(SimErrorCode::kDetector,
                        std::string("cannot load the HAF model: ") + e.what());
