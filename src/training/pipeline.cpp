@@ -558,9 +558,7 @@ void trainSearchModel(const PipelineParameters& p, const Examples& e, const std:
   Examples both = e;
   both.train_raw.append(e.search_raw);
   const Splits sp = makeSplits(p, both);
-  PipelineParameters ps = p;
-  ps.feature_counts = {p.features};  // no Tables 3/4 for it: only the shipped features
-  const Selection sel = selectFeatures(ps, sp.train, log);
+  const Selection sel = selectFeatures(p, sp.train, log);
   const FeatureSet selected = subset(sel.cand, sel.best, p.candidates.window);
   const std::string dir = out_dir + "/search";
   log << "haf_train: training the search model (" << sel.best.size() << " features, "
