@@ -112,6 +112,17 @@ DataSummary summarise(const JudgedDataset& d, int mesh_objects) {
   return s;
 }
 
+// The search model's scenes: the training and test scenes' settings, every roll judged at a
+// tilted or narrowed hypothesis.
+void addSearchData(PipelineParameters& p, int train_scenes, int test_scenes) {
+  p.search_data = p.train_data;
+  p.search_data.scenes = train_scenes;
+  p.search_data.search_fraction = 1.0;
+  p.search_test_data = p.test_data;
+  p.search_test_data.scenes = test_scenes;
+  p.search_test_data.search_fraction = 1.0;
+}
+
 }  // namespace
 
 PipelineParameters PipelineParameters::full() {
@@ -134,12 +145,7 @@ PipelineParameters PipelineParameters::full() {
   // 17.7 % GSR against haf-top's 39.8 / 37.8 / 53.4 %). Their windows added to the shipped
   // model's training set instead cost haf-top 8.7 / 6.7 points on piles / packed scenes (and
   // 4 points of vertical test accuracy), hence a second model.
-  p.search_data = p.train_data;
-  p.search_data.scenes = 120;
-  p.search_data.search_fraction = 1.0;
-  p.search_test_data = p.test_data;
-  p.search_test_data.scenes = 30;
-  p.search_test_data.search_fraction = 1.0;
+  addSearchData(p, 120, 30);
   p.candidates.count = 75000;
   p.candidates.shaf_fraction = 0.05;
   // 100, not the paper's 300: detection cost is support vectors x features, and the core's
@@ -185,12 +191,7 @@ PipelineParameters PipelineParameters::quick() {
   p.train_data.views = 2;
   p.test_data = p.train_data;
   p.test_data.scenes = 16;
-  p.search_data = p.train_data;
-  p.search_data.scenes = 8;
-  p.search_data.search_fraction = 1.0;
-  p.search_test_data = p.test_data;
-  p.search_test_data.scenes = 4;
-  p.search_test_data.search_fraction = 1.0;
+  addSearchData(p, 8, 4);
   p.candidates.count = 70000;
   p.candidates.shaf_fraction = 0.05;
   p.features = 40;

@@ -313,6 +313,27 @@ TEST(GraspDetector, PrefilterRejectsWindowsButKeepsTheGraspsOnTheRealClouds) {
   full_with.top_k = full_without.top_k = 3;
   full_without.use_prefilter = false;
   const GraspDetector full_cascade = detector(full_with), full_plain = detector(full_without);
+  // The search model's first stage (search/prefilter.svm) on every 8th hypothesis of the full
+  // search: the same bound on lost graspable windows.
+  if (full_plain.searchFeatures()) {
+    long s_positives = 0, s_lost = 0;
+    const std::vector<Hypothesis> hyps = full_plain.hypotheses();
+    for (const char* name : {"pcd1", "pcd3", "table1_kinect"}) {
+      const auto cloud = loadCloud(kRealClouds + "/" + name + ".pcd");
+      for (std::size_t k = 0; k < hyps.size(); k += 8) {
+        const HypothesisGrids a = full_cascade.evaluate(cloud, hyps[k]),
+                              b = full_plain.evaluate(cloud, hyps[k]);
+        for (Eigen::Index i = 0; i < a.decision.size(); ++i)
+          if (b.decision.data()[i] > 0.0f) {
+            ++s_positives;
+            s_lost += !(a.decision.data()[i] > 0.0f);
+          }
+      }
+    }
+    EXPECT_GT(s_positives, 0);
+    EXPECT_LE(s_lost, s_positives / 200)
+        << s_lost << " of " << s_positives << " graspable search windows lost";
+  }
   for (const char* name : {"pcd1", "table1_kinect"}) {
     SCOPED_TRACE(name);
     const auto cloud = loadCloud(kRealClouds + "/" + name + ".pcd");

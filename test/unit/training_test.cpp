@@ -43,6 +43,17 @@ Dataset rampAndFlat(int first_label, int second_label) {
   return d;
 }
 
+// Four single-object scenes, 2 rolls x 4 windows each, all windows among the protruding ones.
+JudgedDatasetParameters singleObjectScenes() {
+  JudgedDatasetParameters p;
+  p.scenes = 4;
+  p.mix = SceneMix{1, 0, 0, 0, 0};
+  p.rolls_per_scene = 2;
+  p.judged_per_roll = 4;
+  p.focused_fraction = 1.0;
+  return p;
+}
+
 }  // namespace
 
 TEST(Augmentation, WindowTransformsByHand) {
@@ -343,12 +354,7 @@ TEST(JudgedDataset, NarrowedSearchGraspsAreJudgedAtTheirOpening) {
   // The scene of SmallBoxCentredIsPositiveWideBoxIsNot (a 5 x 5 cm box, fully open grasps
   // succeed). Every roll at a third of the 8 cm opening (2.7 cm < 5 cm): no grasp can close
   // around the box, so no window may be a success; the narrowed grid also changes the heights.
-  JudgedDatasetParameters p;
-  p.scenes = 4;
-  p.mix = SceneMix{1, 0, 0, 0, 0};
-  p.rolls_per_scene = 2;
-  p.judged_per_roll = 4;
-  p.focused_fraction = 1.0;
+  JudgedDatasetParameters p = singleObjectScenes();
   sim::ObjectSet small;
   small.models = {std::make_shared<const sim::ObjectModel>(
       sim::makeBoxModel("small", Eigen::Vector3d(0.025, 0.025, 0.04), 0.2))};
@@ -432,12 +438,7 @@ TEST(JudgedDataset, HardCaseScenesAreTaggedAndWideBoxesNeverSucceed) {
 TEST(JudgedDataset, SmallBoxCentredIsPositiveWideBoxIsNot) {
   // A single scene of one small box: windows on its top (centre protruding, fingers clear it)
   // must include judge successes; with a box wider than the gripper everywhere, none.
-  JudgedDatasetParameters p;
-  p.scenes = 4;
-  p.mix = SceneMix{1, 0, 0, 0, 0};
-  p.rolls_per_scene = 2;
-  p.judged_per_roll = 4;
-  p.focused_fraction = 1.0;
+  const JudgedDatasetParameters p = singleObjectScenes();
   sim::ObjectSet small, wide;
   auto box = [](const std::string& n, double hx, double hy, double hz, double m) {
     return std::make_shared<const sim::ObjectModel>(
