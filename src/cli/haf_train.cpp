@@ -192,9 +192,8 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   bool quick = false, reuse = false;
   double focused = -1, max_corr = -1, max_shaf = -1;
   long features = -1, pool = -1, max_train = -1;
-  long seed = 1, train_scenes = -1, test_scenes = -1, search_scenes = -1,
-       search_test_scenes = -1, bench_rounds = -1, threads = 0,
-       prefilter_scenes = -1, votes = -1, hard = -1, views = -1;
+  long seed = 1, train_scenes = -1, test_scenes = -1, search_scenes = -1, search_test_scenes = -1,
+       bench_rounds = -1, threads = 0, prefilter_scenes = -1, votes = -1, hard = -1, views = -1;
   std::string split, camera;
   std::vector<std::pair<std::string, std::string>> bench_models;
   for (ArgWalker w(args); !w.done(); w.next()) {
@@ -267,8 +266,8 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   p.use_cache = reuse;
   p.gripper_path =
       gripper == std::string(HAF_SOURCE_DIR) + "/" + default_gripper ? default_gripper : gripper;
-  p.train_data.gripper = p.test_data.gripper = p.search_data.gripper =
-      p.search_test_data.gripper = sim::loadGripper(gripper);
+  p.train_data.gripper = p.test_data.gripper = p.search_data.gripper = p.search_test_data.gripper =
+      sim::loadGripper(gripper);
   if (train_scenes > 0) p.train_data.scenes = static_cast<int>(train_scenes);
   if (test_scenes > 0) p.test_data.scenes = static_cast<int>(test_scenes);
   if (search_scenes >= 0) p.search_data.scenes = static_cast<int>(search_scenes);
@@ -279,8 +278,8 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   if (pool > 0) p.selection_pool = static_cast<int>(pool);
   if (max_train > 0) p.train.max_train = static_cast<int>(max_train);
   if (focused >= 0)
-    p.train_data.focused_fraction = p.test_data.focused_fraction =
-        p.search_data.focused_fraction = p.search_test_data.focused_fraction = focused;
+    p.train_data.focused_fraction = p.test_data.focused_fraction = p.search_data.focused_fraction =
+        p.search_test_data.focused_fraction = focused;
   if (bench_rounds >= 0) p.bench_rounds = static_cast<int>(bench_rounds);
   if (prefilter_scenes >= 0) p.prefilter_scenes = static_cast<int>(prefilter_scenes);
   if (votes > 0 && votes % 2 == 0) throw UsageError("--votes must be odd");

@@ -302,17 +302,27 @@ GraspDetector::GraspDetector(FeatureSet features, std::shared_ptr<const Classifi
 GraspDetector::GraspDetector(WindowModel vertical, WindowModel search, DetectorParameters params)
     : GraspDetector(std::move(vertical.features), std::move(vertical.classifier),
                     std::move(params)) {
-  if (!search.classifier) throw std::invalid_argument("GraspDetector: no search classifier");
-  if (search.classifier->featureCount() != search.features.size())
+  setSearchModel(std::make_shared<const WindowModel>(std::move(search)));
+}
+
+GraspDetector::GraspDetector(const DetectorModels& models, DetectorParameters params)
+    : GraspDetector(models.vertical ? models.vertical->features : FeatureSet(),
+                    models.vertical ? models.vertical->classifier : nullptr, std::move(params)) {
+  if (models.search) setSearchModel(models.search);
+}
+
+void GraspDetector::setSearchModel(std::shared_ptr<const WindowModel> search) {
+  if (!search->classifier) throw std::invalid_argument("GraspDetector: no search classifier");
+  if (search->classifier->featureCount() != search->features.size())
     throw std::invalid_argument("GraspDetector: search classifier expects " +
-                                std::to_string(search.classifier->featureCount()) +
+                                std::to_string(search->classifier->featureCount()) +
                                 " features, its feature set has " +
-                                std::to_string(search.features.size()));
-  if (search.features.window() != features_.window())
+                                std::to_string(search->features.size()));
+  if (search->features.window() != features_.window())
     throw std::invalid_argument("GraspDetector: search model window " +
-                                std::to_string(search.features.window()) + " != " +
-                                std::to_string(features_.window()));
-  search_ = std::make_shared<const WindowModel>(std::move(search));
+                                std::to_string(search->features.window()) +
+                                " != " + std::to_string(features_.window()));
+  search_ = std::move(search);
 }
 
 namespace {
@@ -324,14 +334,18 @@ WindowModel loadWindowModel(const std::string& dir, bool use_prefilter) {
 }
 }  // namespace
 
-GraspDetector GraspDetector::fromModelDir(const std::string& model_dir, DetectorParameters params) {
-  WindowModel vertical = loadWindowModel(model_dir, params.use_prefilter);
+DetectorModels DetectorModels::load(const std::string& model_dir, bool use_prefilter) {
+  DetectorModels m;
+  m.vertical = std::make_shared<const WindowModel>(loadWindowModel(model_dir, use_prefilter));
   const std::string search_dir = model_dir + "/search";
-  if (!std::ifstream(ModelFiles::inFolder(search_dir).features).good())
-    return GraspDetector(std::move(vertical.features), std::move(vertical.classifier),
-                         std::move(params));
-  WindowModel search = loadWindowModel(search_dir, params.use_prefilter);
-  return GraspDetector(std::move(vertical), std::move(search), std::move(params));
+  if (std::ifstream(ModelFiles::inFolder(search_dir).features).good())
+    m.search = std::make_shared<const WindowModel>(loadWindowModel(search_dir, use_prefilter));
+  return m;
+}
+
+GraspDetector GraspDetector::fromModelDir(const std::string& model_dir, DetectorParameters params) {
+  const bool use_prefilter = params.use_prefilter;
+  return GraspDetector(DetectorModels::load(model_dir, use_prefilter), std::move(params));
 }
 
 std::vector<Hypothesis> GraspDetector::hypotheses() const {

@@ -119,7 +119,7 @@ std::string pathString(const py::handle& path) {
 }
 
 /// The Python Detector: the model is loaded once; per-call parameters make a new
-/// GraspDetector around the same (immutable, shared) feature set and classifier.
+/// GraspDetector around the same (immutable, shared) models (DetectorModels).
 class Detector {
  public:
   Detector(const std::string& model_dir, const std::string& profile, const py::kwargs& kw)
@@ -133,13 +133,11 @@ class Detector {
     }
     applyDetectorParameters(params_, kw, false);
     try {
-      const ModelFiles files = ModelFiles::inFolder(model_dir);
-      features_ = FeatureSet::load(files.features);
-      classifier_ = loadClassifier(files, features_.size(), params_.use_prefilter);
+      models_ = DetectorModels::load(model_dir, params_.use_prefilter);
     } catch (const std::exception& e) {
       throw ModelError(std::string(e.what()));
     }
-    detector_ = std::make_shared<const GraspDetector>(features_, classifier_, params_);
+    detector_ = std::make_shared<const GraspDetector>(models_, params_);
   }
 
   DetectionResult detect(const py::handle& points, const py::object& png,
@@ -149,7 +147,7 @@ class Detector {
     if (!kw.empty()) {
       DetectorParameters p = params_;
       applyDetectorParameters(p, kw, true);
-      det = std::make_shared<const GraspDetector>(features_, classifier_, p);
+      det = std::make_shared<const GraspDetector>(models_, p);
     }
     const std::string png_path = png.is_none() ? std::string() : pathString(png);
     py::gil_scoped_release release;
@@ -164,8 +162,7 @@ class Detector {
 
  private:
   std::string model_dir_, profile_;
-  FeatureSet features_;
-  std::shared_ptr<const Classifier> classifier_;
+  DetectorModels models_;  ///< loaded once, shared by every per-call detector
   DetectorParameters params_;
   std::shared_ptr<const GraspDetector> detector_;
 };

@@ -165,12 +165,10 @@ struct GraspServer::Outcome {
 
 std::shared_ptr<const GraspServer::Model> GraspServer::loadModel(const std::string& dir,
                                                                  bool use_prefilter) {
-  const ModelFiles files = ModelFiles::inFolder(modelDirOrDefault(dir));
   auto m = std::make_shared<Model>();
   m->dir = dir;
   m->use_prefilter = use_prefilter;
-  m->features = FeatureSet::load(files.features);
-  m->classifier = loadClassifier(files, m->features.size(), use_prefilter);
+  m->models = DetectorModels::load(modelDirOrDefault(dir), use_prefilter);
   return m;
 }
 
@@ -181,9 +179,11 @@ GraspServer::GraspServer(ros::NodeHandle nh, ros::NodeHandle pnh)
   ROS_INFO_STREAM("grasp_server: " << reader.summary());
   model_ = loadModel(params_.model_dir, params_.use_prefilter);
   ROS_INFO_STREAM("grasp_server: model " << modelDirOrDefault(params_.model_dir) << " ("
-                                         << model_->features.size() << " features), base_frame "
-                                         << params_.base_frame << ", profile " << params_.profile
-                                         << ", max_time " << params_.max_time << " s");
+                                         << model_->models.vertical->features.size() << " features"
+                                         << (model_->models.search ? ", search model" : "")
+                                         << "), base_frame " << params_.base_frame << ", profile "
+                                         << params_.profile << ", max_time " << params_.max_time
+                                         << " s");
   markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
   best_pub_ = pnh_.advertise<GraspMsg>("best_grasp", 1, true);
   result_pub_ = pnh_.advertise<CalcGraspsResult>("result", 1, true);
@@ -313,7 +313,7 @@ GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
         sceneCloud(goal, out.header.frame_id, sp.tf_timeout, &out_from_cloud, &views);
     const std::string& cloud_frame = goal.cloud.header.frame_id;
 
-    auto detector = std::make_shared<GraspDetector>(model->features, model->classifier, dp);
+    auto detector = std::make_shared<GraspDetector>(model->models, dp);
     const auto start = std::chrono::steady_clock::now();
     try {
       out.detection = detector->detect(cloud, Termination(cancel), progress);
@@ -513,7 +513,9 @@ void GraspServer::apply(ServerParameters p) {
   if (p.model_dir != model->dir || p.use_prefilter != model->use_prefilter) {
     model = loadModel(p.model_dir, p.use_prefilter);
     ROS_INFO_STREAM("grasp_server: model " << modelDirOrDefault(p.model_dir) << " loaded ("
-                                           << model->features.size() << " features)");
+                                           << model->models.vertical->features.size() << " features"
+                                           << (model->models.search ? ", search model" : "")
+                                           << ")");
   }
   if (p.cloud_topic != old.cloud_topic) {
     ROS_WARN("grasp_server: cloud_topic changes take effect after a restart");

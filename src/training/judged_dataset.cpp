@@ -188,8 +188,8 @@ JudgedDataset oneScene(const sim::ObjectSet& objects, sim::SceneType type, HardC
     h.roll = rng.uniform(0.0, kPi);
     // Drawn only when enabled, so the vertical-only datasets (and their caches) stay the same.
     if (p.search_fraction > 0.0 && !search.empty() && rng.uniform() < p.search_fraction) {
-      const Hypothesis& s = search[static_cast<std::size_t>(
-          rng.uniformInt(0, static_cast<int>(search.size()) - 1))];
+      const Hypothesis& s =
+          search[static_cast<std::size_t>(rng.uniformInt(0, static_cast<int>(search.size()) - 1))];
       h.tilt = s.tilt;
       h.width_fraction = s.width_fraction;
       if (h.tilt > 0.0) h.roll = rng.uniform(0.0, 2.0 * kPi);

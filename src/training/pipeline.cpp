@@ -282,8 +282,8 @@ Examples judgeExamples(const PipelineParameters& p, const std::string& work_dir,
                                 p.mesh_dir, work_dir, p.use_cache, log, "search");
     if (p.search_test_data.scenes > 0)
       e.search_test_raw =
-          judgedCached(e.procedural, &e.mesh_test, p.search_test_data, p.seed + 3000005,
-                       p.mesh_dir, work_dir, p.use_cache, log, "search_test");
+          judgedCached(e.procedural, &e.mesh_test, p.search_test_data, p.seed + 3000005, p.mesh_dir,
+                       work_dir, p.use_cache, log, "search_test");
   }
   return e;
 }
@@ -578,9 +578,8 @@ void trainSearchModel(const PipelineParameters& p, const Examples& e, const std:
   if (t.data.size() == 0) return;
   const FeatureSet shipped = FeatureSet::load(ModelFiles::inFolder(out_dir).features);
   const ModelFiles fs = ModelFiles::inFolder(out_dir), fq = ModelFiles::inFolder(dir);
-  rep.search_test_shipped =
-      evaluate(SvmClassifier(fs.model, fs.range, shipped.size()),
-               computeFeatures(t.data, shipped), t.data.labels);
+  rep.search_test_shipped = evaluate(SvmClassifier(fs.model, fs.range, shipped.size()),
+                                     computeFeatures(t.data, shipped), t.data.labels);
   rep.search_test_search = evaluate(SvmClassifier(fq.model, fq.range, selected.size()),
                                     computeFeatures(t.data, selected), t.data.labels);
 }
@@ -599,7 +598,7 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
   std::filesystem::create_directories(out_dir);
   std::filesystem::create_directories(work_dir);
   std::filesystem::remove(
-      ModelFiles::inFolder(out_dir).prefilter);  // a stale first stage must not be used
+      ModelFiles::inFolder(out_dir).prefilter);      // a stale first stage must not be used
   std::filesystem::remove_all(out_dir + "/search");  // nor a stale search model
   PipelineReport rep;
   rep.params = p;

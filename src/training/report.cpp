@@ -401,8 +401,8 @@ void writeSearchModel(std::ostream& md, const PipelineReport& rep) {
     md << "\nOn " << rep.search_test_examples
        << " balanced unanimous held-out full-search windows (test scenes and meshes):\n\n"
        << "| model | accuracy | precision | recall |\n|---|---|---|---|\n"
-       << "| shipped (vertical windows only) | " << pct(a.accuracy()) << " | "
-       << pct(a.precision()) << " | " << pct(a.recall()) << " |\n"
+       << "| shipped (vertical windows only) | " << pct(a.accuracy()) << " | " << pct(a.precision())
+       << " | " << pct(a.recall()) << " |\n"
        << "| search model | " << pct(b.accuracy()) << " | " << pct(b.precision()) << " | "
        << pct(b.recall()) << " |\n";
   }
@@ -455,7 +455,8 @@ void writeManifest(const PipelineReport& rep, const std::string& out_dir) {
                          ? ", held-out full-search accuracy " +
                                pct(rep.search_test_search.accuracy()) + " (shipped model " +
                                pct(rep.search_test_shipped.accuracy()) + ")"
-                         : std::string()) : std::string("none"))
+                         : std::string())
+              : std::string("none"))
       << " |\n"
       << "| wall time | " << fixed(rep.minutes, 1) << " min |\n\n"
       << "Labels: the physics grasp judge (MuJoCo, src/sim/grasp_judge.cpp) executes the grasp the "

@@ -319,10 +319,10 @@ TEST(SimBench, BothDetectorProfilesAreMethods) {
 // opens to 8, 4 or 2.67 cm, never to fractions of the detector's 10 cm default.
 TEST(SimBench, FullProfileOpeningsAreFractionsOfTheJudgedGripper) {
   const std::string out = tempDir("bench_full_openings");
-  const CliRun r = run(
-      "bench --scene pile --objects procedural --objects-per-scene 4 --rounds 2 --seed 5 "
-      "--method haf-full --out " +
-      out);
+  const CliRun r =
+      run("bench --scene pile --objects procedural --objects-per-scene 4 --rounds 2 --seed 5 "
+          "--method haf-full --out " +
+          out);
   ASSERT_EQ(r.status, 0) << r.output;
   std::ifstream in(out + "/results.json");
   const nlohmann::json j = nlohmann::json::parse(in);

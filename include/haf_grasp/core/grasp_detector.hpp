@@ -140,6 +140,16 @@ struct WindowModel {
   std::shared_ptr<const Classifier> classifier;
 };
 
+/// The models of a model folder: features.txt / range.txt / model.svm (+ prefilter.svm) and,
+/// when the folder has search/ with such files, the search model of the tilted and narrowed
+/// hypotheses. Immutable and shared: detectors made from it with other parameters share it.
+struct DetectorModels {
+  std::shared_ptr<const WindowModel> vertical;
+  std::shared_ptr<const WindowModel> search;  ///< null: the vertical model everywhere
+  /// @throw std::runtime_error naming the file and problem.
+  static DetectorModels load(const std::string& model_dir, bool use_prefilter);
+};
+
 /// The HAF/SHAF grasp detector. Immutable after construction; detect() may be called from
 /// several threads.
 class GraspDetector {
@@ -152,6 +162,8 @@ class GraspDetector {
   /// (tilt > 0 or width_fraction < 1); the vertical, fully open ones keep the first.
   /// @throw std::invalid_argument as above, or if the two window sizes differ.
   GraspDetector(WindowModel vertical, WindowModel search, DetectorParameters params);
+  /// A model folder's models (DetectorModels::load), shared, with these parameters.
+  GraspDetector(const DetectorModels& models, DetectorParameters params);
 
   /// Loads features.txt, range.txt and model.svm from `model_dir`, and prefilter.svm as the
   /// first stage of a CascadeClassifier when it exists and params.use_prefilter is set. When
@@ -183,6 +195,7 @@ class GraspDetector {
   Prepared prepare(const pcl::PointCloud<pcl::PointXYZ>& cloud) const;
   HypothesisGrids run(const Prepared& prep, const Hypothesis& h,
                       std::map<std::string, double>* cpu_ms) const;
+  void setSearchModel(std::shared_ptr<const WindowModel> search);
 
   FeatureSet features_;
   std::shared_ptr<const Classifier> classifier_;

@@ -67,8 +67,7 @@ class GraspServer {
   struct Model {
     std::string dir;
     bool use_prefilter = true;
-    FeatureSet features;
-    std::shared_ptr<const Classifier> classifier;
+    DetectorModels models;  ///< the folder's model and, if it has search/, the search model
   };
   struct Outcome;
 

@@ -75,9 +75,9 @@ struct JudgedDatasetParameters {
   double search_fraction = 0.0;
   std::vector<double> search_tilts{0.0, 0.3490658503988659, 0.6981317007977318};  ///< [rad]
   std::vector<double> search_widths{1.0, 0.5, 1.0 / 3.0};  ///< of the maximum opening
-  double search_half = 0.25;        ///< [m] windows inside [-h, h]^2 of the table
-  WindowGridParameters grid;        ///< the detector's grid (1 cm cells, 14 x 14 windows)
-  sim::GripperParameters gripper;   ///< the hand that executes the grasps (fully open)
+  double search_half = 0.25;       ///< [m] windows inside [-h, h]^2 of the table
+  WindowGridParameters grid;       ///< the detector's grid (1 cm cells, 14 x 14 windows)
+  sim::GripperParameters gripper;  ///< the hand that executes the grasps (fully open)
   sim::JudgeParameters judge;
   int threads = 0;  ///< 0 = hardware concurrency; the result does not depend on it
 };

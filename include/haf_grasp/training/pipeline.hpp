@@ -36,7 +36,7 @@ struct PipelineParameters {
   /// Held-out full-search windows (test meshes, seeds from seed + 3000005): both models'
   /// accuracy on them in the report. scenes = 0: none.
   JudgedDatasetParameters search_test_data = noSearchData();
-  std::string mesh_dir;                ///< optional object folder (YCB); empty = procedural only
+  std::string mesh_dir;      ///< optional object folder (YCB); empty = procedural only
   int mesh_test_every = 4;   ///< every k-th mesh object (by name) is used for testing only
   std::string gripper_path;  ///< for the MANIFEST (the gripper itself is in train_data)
   /// Training windows whose perturbed votes are split (train_data.votes > 1): dropped, or kept

@@ -260,10 +260,9 @@ int cmdBench(const Args& a) {
     } else if (m == "haf" || m == "haf-top" || m == "haf-full") {
       // haf: the `top` profile under its old name; haf-top / haf-full: the detector profiles.
       try {
-        methods.push_back(
-            std::make_shared<HafMethod>(a.get("model", std::string(HAF_SOURCE_DIR) + "/data/model"),
-                                        m, m == "haf-full" ? "full" : "top",
-                                        judge.gripper().max_opening));
+        methods.push_back(std::make_shared<HafMethod>(
+            a.get("model", std::string(HAF_SOURCE_DIR) + "/data/model"), m,
+            m == "haf-full" ? "full" : "top", judge.gripper().max_opening));
       } catch (const std::exception& e) {
         throw SimError(SimErrorCode::kDetector,
                        std::string("cannot load the HAF model: ") + e.what());
