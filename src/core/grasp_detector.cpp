@@ -299,12 +299,6 @@ GraspDetector::GraspDetector(FeatureSet features, std::shared_ptr<const Classifi
                                 " features, feature set has " + std::to_string(features_.size()));
 }
 
-GraspDetector::GraspDetector(WindowModel vertical, WindowModel search, DetectorParameters params)
-    : GraspDetector(std::move(vertical.features), std::move(vertical.classifier),
-                    std::move(params)) {
-  setSearchModel(std::make_shared<const WindowModel>(std::move(search)));
-}
-
 GraspDetector::GraspDetector(const DetectorModels& models, DetectorParameters params)
     : GraspDetector(models.vertical ? models.vertical->features : FeatureSet(),
                     models.vertical ? models.vertical->classifier : nullptr, std::move(params)) {

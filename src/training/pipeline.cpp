@@ -554,8 +554,8 @@ std::vector<BenchScore> benchmark(const PipelineParameters& p, const Examples& e
 // The search model: the shipped model's stages (balance, augmentation, selection, SVM, first
 // stage) on the training plus full-search windows, into out_dir/search; both models on the
 // held-out full-search windows.
-void trainSearchModel(const PipelineParameters& p, const Examples& e, const std::string& out_dir,
-                      std::ostream& log, PipelineReport& rep) {
+void trainSearchModel(const PipelineParameters& p, const Examples& e, const FeatureSet& shipped,
+                      const std::string& out_dir, std::ostream& log, PipelineReport& rep) {
   Examples both = e;
   both.train_raw.append(e.search_raw);
   const Splits sp = makeSplits(p, both);
@@ -576,7 +576,6 @@ void trainSearchModel(const PipelineParameters& p, const Examples& e, const std:
   const JudgedDataset t = balanced(e.search_test_raw, p.seed + 3, true);
   rep.search_test_examples = static_cast<int>(t.data.size());
   if (t.data.size() == 0) return;
-  const FeatureSet shipped = FeatureSet::load(ModelFiles::inFolder(out_dir).features);
   const ModelFiles fs = ModelFiles::inFolder(out_dir), fq = ModelFiles::inFolder(dir);
   rep.search_test_shipped = evaluate(SvmClassifier(fs.model, fs.range, shipped.size()),
                                      computeFeatures(t.data, shipped), t.data.labels);
@@ -645,7 +644,7 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
 
   evaluateTables(p, sp, sel, selected, work_dir, log, rep);
   breakdowns(sp, selected, out_dir, rep);
-  if (ex.search_raw.data.size() > 0) trainSearchModel(p, ex, out_dir, log, rep);
+  if (ex.search_raw.data.size() > 0) trainSearchModel(p, ex, selected, out_dir, log, rep);
   rep.bench = benchmark(p, ex, out_dir, work_dir, log);
   rep.minutes = minutesSince(t0);
   writeReport(rep, out_dir);

@@ -436,8 +436,12 @@ TEST(GraspDetector, SearchModelClassifiesTheTiltedAndNarrowedHypotheses) {
   const int d = plain.features().size();
   DetectorParameters p = DetectorParameters::full();
   p.threads = 1;
-  const GraspDetector two({plain.features(), std::make_shared<ConstantStage>(d, 1.0)},
-                          {plain.features(), std::make_shared<ConstantStage>(d, -1.0)}, p);
+  DetectorModels models;
+  models.vertical = std::make_shared<const WindowModel>(
+      WindowModel{plain.features(), std::make_shared<ConstantStage>(d, 1.0)});
+  models.search = std::make_shared<const WindowModel>(
+      WindowModel{plain.features(), std::make_shared<ConstantStage>(d, -1.0)});
+  const GraspDetector two(models, p);
   ASSERT_NE(two.searchFeatures(), nullptr);
   const auto scene = boxScene(0.025, 0.075, 0.06, 0.0);
   const double deg = kPi / 180.0;

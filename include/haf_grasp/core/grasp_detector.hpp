@@ -158,11 +158,10 @@ class GraspDetector {
   ///        parameters are invalid.
   GraspDetector(FeatureSet features, std::shared_ptr<const Classifier> classifier,
                 DetectorParameters params);
-  /// With a second model for the hypotheses of the search that are tilted or narrowed
-  /// (tilt > 0 or width_fraction < 1); the vertical, fully open ones keep the first.
+  /// A model folder's models (DetectorModels::load, or built), shared, with these parameters.
+  /// A search model classifies the hypotheses that are tilted or narrowed (tilt > 0 or
+  /// width_fraction < 1); the vertical, fully open ones keep the vertical model.
   /// @throw std::invalid_argument as above, or if the two window sizes differ.
-  GraspDetector(WindowModel vertical, WindowModel search, DetectorParameters params);
-  /// A model folder's models (DetectorModels::load), shared, with these parameters.
   GraspDetector(const DetectorModels& models, DetectorParameters params);
 
   /// Loads features.txt, range.txt and model.svm from `model_dir`, and prefilter.svm as the
