@@ -15,6 +15,8 @@ haf_add_ros_free_library(haf_grasp_core
   src/io/rgb_image.cpp
   src/io/grasp_output.cpp
 )
+# FeatureSet::evaluateRun's SIMD lanes must give evaluate()'s values bit for bit: no FMA fusion.
+set_source_files_properties(src/core/features.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(haf_grasp_core SYSTEM PUBLIC ${PCL_INCLUDE_DIRS} ${LIBSVM_INCLUDE_DIR})
 # libsvm first, and only the PCL libraries we use: pcl_ml (pulled in by pcl_segmentation)
 # exports its own, incompatible copy of libsvm's svm_* symbols.

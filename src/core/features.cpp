@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <limits>
@@ -14,6 +15,102 @@ namespace {
 bool overlaps(const Rect& a, const Rect& b) {
   return a.r0 <= b.r1 && b.r0 <= a.r1 && a.c0 <= b.c1 && b.c0 <= a.c1;
 }
+
+// evaluateRun's kernel: the features of L neighbouring windows at once, one SIMD lane per
+// window, with evaluate()'s operations in evaluate()'s order (this file is compiled with
+// -ffp-contract=off, so no FMA changes a value). Writes feature i of window j to tmp[i * L + j].
+template <int L>
+struct LanesOf;
+template <>
+struct LanesOf<8> {
+  typedef double type __attribute__((vector_size(64)));
+};
+template <>
+struct LanesOf<4> {
+  typedef double type __attribute__((vector_size(32)));
+};
+template <int L>
+using Lanes = typename LanesOf<L>::type;
+
+struct RunProgram {
+  const int* dr0;  // per region: corner offsets and weight (structure of arrays)
+  const int* dc0;
+  const int* dr1;
+  const int* dc1;
+  const double* weight;
+  const int* first;  // per feature, plus end sentinel
+  const unsigned char* is_haf;
+  int features;
+};
+
+// Sum of region k for the L windows (no vector is passed by value: that would change the ABI).
+template <int L>
+__attribute__((always_inline)) inline void rectLanes(const RunProgram& p, int k, const double* base,
+                                                     std::size_t stride, Lanes<L>& out) {
+  Lanes<L> c11, c01, c10, c00;
+  std::memcpy(&c11, base + p.dr1[k] * stride + p.dc1[k], sizeof c11);
+  std::memcpy(&c01, base + p.dr0[k] * stride + p.dc1[k], sizeof c01);
+  std::memcpy(&c10, base + p.dr1[k] * stride + p.dc0[k], sizeof c10);
+  std::memcpy(&c00, base + p.dr0[k] * stride + p.dc0[k], sizeof c00);
+  out = c11 - c01 - c10 + c00;
+}
+
+template <int L>
+__attribute__((always_inline)) inline void runLanes(const RunProgram& p, const double* base,
+                                                    std::size_t stride, double* tmp) {
+  for (int i = 0; i < p.features; ++i) {
+    const int k0 = p.first[i], k1 = p.first[i + 1];
+    Lanes<L> v;
+    if (p.is_haf[i]) {
+      v = Lanes<L>{} + 0.0;
+      for (int k = k0; k < k1; ++k) {
+        Lanes<L> s;
+        rectLanes<L>(p, k, base, stride, s);
+        v += p.weight[k] * s;
+      }
+    } else {
+      Lanes<L> a, g, b;
+      rectLanes<L>(p, k0, base, stride, a);
+      rectLanes<L>(p, k0 + 1, base, stride, g);
+      rectLanes<L>(p, k0 + 2, base, stride, b);
+      const Lanes<L> ga = g - a, gb = g - b;
+      // min(g - a, g - b) as std::min picks it, and g > a && g > b <=> that minimum > 0 (a
+      // difference of finite doubles is 0 only when they are equal). Plain loops: GCC turns
+      // them into masked blends, where vector-extension masks of 64-bit lanes are split into
+      // scalar compares.
+      double x[L], y[L];
+      std::memcpy(x, &ga, sizeof ga);
+      std::memcpy(y, &gb, sizeof gb);
+      for (int w = 0; w < L; ++w) {
+        const double lo = y[w] < x[w] ? y[w] : x[w];
+        x[w] = lo > 0.0 ? lo : -1.0;
+      }
+      std::memcpy(&v, x, sizeof v);
+    }
+    std::memcpy(tmp + static_cast<std::size_t>(i) * L, &v, sizeof v);
+  }
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+__attribute__((target("avx512f"))) void runLanes8(const RunProgram& p, const double* base,
+                                                  std::size_t stride, double* tmp) {
+  runLanes<8>(p, base, stride, tmp);
+}
+__attribute__((target("avx2"))) void runLanes4(const RunProgram& p, const double* base,
+                                               std::size_t stride, double* tmp) {
+  runLanes<4>(p, base, stride, tmp);
+}
+int simdLanes() {
+  static const int lanes = __builtin_cpu_supports("avx512f") ? 8
+                           : __builtin_cpu_supports("avx2")  ? 4
+                                                             : 1;
+  return lanes;
+}
+#else
+void runLanes8(const RunProgram&, const double*, std::size_t, double*) {}
+void runLanes4(const RunProgram&, const double*, std::size_t, double*) {}
+int simdLanes() { return 1; }
+#endif
 
 std::string rectText(const Rect& r) {
   std::ostringstream s;
@@ -68,8 +165,10 @@ FeatureSet::FeatureSet(int window, std::vector<Feature> features)
 void FeatureSet::compile() {
   regions_.clear();
   first_region_.clear();
+  is_haf_.clear();
   for (const Feature& f : features_) {
     first_region_.push_back(static_cast<int>(regions_.size()));
+    is_haf_.push_back(f.type == Feature::Type::kHaf ? 1 : 0);
     for (std::size_t k = 0; k < f.regions.size(); ++k) {
       const Rect& r = f.regions[k];
       const double w = f.type == Feature::Type::kHaf ? f.weights[k] : 1.0;
@@ -77,6 +176,16 @@ void FeatureSet::compile() {
     }
   }
   first_region_.push_back(static_cast<int>(regions_.size()));
+  const std::size_t nr = regions_.size();
+  region_soa_.resize(4 * nr);
+  region_weight_.resize(nr);
+  for (std::size_t k = 0; k < nr; ++k) {
+    region_soa_[k] = regions_[k].dr0;
+    region_soa_[nr + k] = regions_[k].dc0;
+    region_soa_[2 * nr + k] = regions_[k].dr1;
+    region_soa_[3 * nr + k] = regions_[k].dc1;
+    region_weight_[k] = regions_[k].weight;
+  }
 }
 
 FeatureSet FeatureSet::load(const std::string& path) {
@@ -198,6 +307,46 @@ void FeatureSet::evaluate(const AccumulatedGrid& ah, int row0, int col0, double*
       out[i] = shafValue(s[0], s[1], s[2]);
     }
   }
+}
+
+void FeatureSet::evaluateRun(const AccumulatedGrid& ah, int row0, int col0, int count, double* out,
+                             int max_lanes) const {
+  const int lanes = std::min(simdLanes(), max_lanes >= 8 ? 8 : max_lanes >= 4 ? 4 : 1);
+  const int d = size();
+  // Window columns that fit in the grid: a chunk of `lanes` windows may start at most here.
+  const int last_start = ah.cols() - window_ - lanes + 1;
+  int j = 0;
+  if (lanes > 1 && last_start >= 0) {
+    thread_local std::vector<double> tmp;
+    tmp.resize(static_cast<std::size_t>(d) * 8);
+    const std::size_t nr = regions_.size();
+    const int* soa = region_soa_.data();
+    const RunProgram p{soa,
+                       soa + nr,
+                       soa + 2 * nr,
+                       soa + 3 * nr,
+                       region_weight_.data(),
+                       first_region_.data(),
+                       is_haf_.data(),
+                       d};
+    const std::size_t stride = ah.stride();
+    for (; j < count; j += lanes) {
+      // A short last chunk is computed as a whole one that starts earlier (or reaches past
+      // the run) inside the grid; only its windows of the run are kept.
+      const int start = std::min(col0 + j, last_start);
+      const double* base = ah.data() + static_cast<std::size_t>(row0) * stride + start;
+      if (lanes == 8)
+        runLanes8(p, base, stride, tmp.data());
+      else
+        runLanes4(p, base, stride, tmp.data());
+      const int skip = col0 + j - start, keep = std::min(lanes, count - j);
+      for (int w = 0; w < keep; ++w) {
+        double* o = out + static_cast<std::size_t>(j + w) * d;
+        for (int i = 0; i < d; ++i) o[i] = tmp[static_cast<std::size_t>(i) * lanes + skip + w];
+      }
+    }
+  }
+  for (; j < count; ++j) evaluate(ah, row0, col0 + j, out + static_cast<std::size_t>(j) * d);
 }
 
 void FeatureSet::evaluateBatch(const AccumulatedGrid& ah, const std::vector<int>& rows0,

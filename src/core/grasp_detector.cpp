@@ -55,9 +55,17 @@ class WindowScores {
     rows_ = buffer.data();
     cols_ = features.size();
     if (n == 0) return;
-    for (std::size_t i = 0; i < n; ++i)
-      features.evaluate(grid_.accumulated, grid_.windows[i].row0, grid_.windows[i].col0,
-                        buffer.data() + i * d);
+    // Runs of neighbouring windows in one grid row (the grid lists them row by row).
+    for (std::size_t i = 0; i < n;) {
+      const Window& w0 = grid_.windows[i];
+      std::size_t j = i + 1;
+      while (j < n && grid_.windows[j].row0 == w0.row0 &&
+             grid_.windows[j].col0 == w0.col0 + static_cast<int>(j - i))
+        ++j;
+      features.evaluateRun(grid_.accumulated, w0.row0, w0.col0, static_cast<int>(j - i),
+                           buffer.data() + i * d);
+      i = j;
+    }
     if (cpu_ms) (*cpu_ms)["features"] += msSince(t0);
     t0 = Clock::now();
     std::vector<Eigen::Index> provisional;

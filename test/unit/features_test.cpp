@@ -85,6 +85,51 @@ TEST(Features, WindowOffsetInsideLargerGrid) {
   EXPECT_THROW(set.evaluateBatch(ah, {3}, {0}, batch.topRows(1)), std::out_of_range);
 }
 
+TEST(Features, RunOfWindowsEqualsEachWindowBitForBit) {
+  // Random heights, the shipped model's 100 HAF + SHAF features: evaluateRun's SIMD lanes and
+  // its scalar tail must give exactly evaluate()'s values, for runs of every length 1..21 (the
+  // AVX-512 lanes are 8 wide, AVX2's 4) at several offsets, with each SIMD width.
+  const FeatureSet set = FeatureSet::load(std::string(HAF_SOURCE_DIR) + "/data/model/features.txt");
+  ASSERT_EQ(set.size(), 100);
+  GridMatrix h(40, 45);
+  unsigned state = 12345;
+  for (int r = 0; r < h.rows(); ++r)
+    for (int c = 0; c < h.cols(); ++c) {
+      state = state * 1103515245u + 12345u;
+      h(r, c) = static_cast<float>((state >> 8) % 1000) * 1e-4f;  // 0 .. 0.1 m
+    }
+  h.block(10, 10, 8, 8).setZero();  // flat patches: the SHAF -1 case and equal region sums
+  AccumulatedGrid ah(h);
+  const int d = set.size();
+  for (int count = 1; count <= 21; ++count)
+    for (int row0 : {0, 7, 40 - 14})
+      for (int col0 : {0, 3, 45 - 14 - count + 1}) {
+        std::vector<double> run(static_cast<std::size_t>(count) * d), one(d);
+        for (int lanes : {8, 4, 1}) {
+          set.evaluateRun(ah, row0, col0, count, run.data(), lanes);
+          for (int j = 0; j < count; ++j) {
+            set.evaluate(ah, row0, col0 + j, one.data());
+            for (int i = 0; i < d; ++i)
+              ASSERT_EQ(run[static_cast<std::size_t>(j) * d + i], one[i])
+                  << lanes << " lanes, window " << j << " of " << count << " at (" << row0 << ", "
+                  << col0 << "), feature " << i + 1;
+          }
+        }
+      }
+  // A grid only 17 columns wide has 4 window positions per row: fewer than 8 lanes, so the
+  // wider widths fall back to what fits.
+  AccumulatedGrid narrow(h.block(0, 0, 20, 17));
+  std::vector<double> run(4 * static_cast<std::size_t>(d)), one(d);
+  for (int lanes : {8, 4, 1}) {
+    set.evaluateRun(narrow, 6, 0, 4, run.data(), lanes);
+    for (int j = 0; j < 4; ++j) {
+      set.evaluate(narrow, 6, j, one.data());
+      for (int i = 0; i < d; ++i)
+        ASSERT_EQ(run[static_cast<std::size_t>(j) * d + i], one[i]) << lanes << " lanes, narrow";
+    }
+  }
+}
+
 TEST(FeatureFile, RoundTripsAndNamesTheBadLine) {
   FeatureSet set(14, {haf({{3, 3, 10, 10}, {0, 0, 13, 13}}, {1.0, -64.0 / 196.0}),
                       shaf({4, 2, 9, 4}, {4, 5, 9, 7}, {4, 8, 9, 10})});

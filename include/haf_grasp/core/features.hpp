@@ -74,6 +74,14 @@ class FeatureSet {
   /// The window must lie inside the grid. Writes size() values to `out`.
   void evaluate(const AccumulatedGrid& ah, int row0, int col0, double* out) const;
 
+  /// Features of `count` neighbouring windows of one grid row: window j has its top-left cell
+  /// at (row0, col0 + j), and row j of `out` (count x size(), row-major) gets exactly the
+  /// values evaluate() gives it. Vectorised across the windows (AVX-512 or AVX2 when the CPU
+  /// has them), so it is the fast way to evaluate a grid. The windows must lie inside the grid.
+  /// `max_lanes` caps the SIMD width (8, 4 or 1 = scalar; tests compare them).
+  void evaluateRun(const AccumulatedGrid& ah, int row0, int col0, int count, double* out,
+                   int max_lanes = 8) const;
+
   /// Batch: row i of `out` (n x size(), row-major) = features of the window at
   /// (rows0[i], cols0[i]). `out` must already have the right shape.
   void evaluateBatch(const AccumulatedGrid& ah, const std::vector<int>& rows0,
@@ -90,7 +98,11 @@ class FeatureSet {
     double weight;
   };
   std::vector<CompiledRegion> regions_;
-  std::vector<int> first_region_;  // index into regions_ per feature, plus end sentinel
+  std::vector<int> first_region_;      // index into regions_ per feature, plus end sentinel
+  std::vector<unsigned char> is_haf_;  // per feature: 1 = HAF, 0 = SHAF
+  // evaluateRun's copy of regions_, as arrays: dr0 | dc0 | dr1 | dc1 (regions_.size() each).
+  std::vector<int> region_soa_;
+  std::vector<double> region_weight_;
 };
 
 }  // namespace haf_grasp
