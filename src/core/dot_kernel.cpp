@@ -138,48 +138,36 @@ __attribute__((target("avx2,fma"))) void avx2RbfSums(const float* dots, int n, i
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
-// AVX-512F: 4 vectors x 32 support vectors per step, 8 accumulators.
+// AVX-512F: 8 vectors x 32 support vectors per step, 16 accumulators (of 32 registers): each
+// support-vector load feeds 8 FMAs. Support-vector blocks outside, vectors inside: a block
+// (d x 32 floats, 12.8 kB for 100 features) stays in L1 while every vector goes past it; the
+// whole support-vector table (~0.7 MB) does not.
 __attribute__((target("avx512f"))) void avx512Kernel(const float* x, int n, int d, const float* st,
                                                      int mp, float* out) {
-  int i = 0;
-  for (; i + 4 <= n; i += 4) {
-    const float* x0 = x + static_cast<std::size_t>(i) * d;
-    const float* x1 = x0 + d;
-    const float* x2 = x1 + d;
-    const float* x3 = x2 + d;
-    for (int j = 0; j < mp; j += kPad) {
-      __m512 a0 = _mm512_setzero_ps(), b0 = _mm512_setzero_ps();
-      __m512 a1 = _mm512_setzero_ps(), b1 = _mm512_setzero_ps();
-      __m512 a2 = _mm512_setzero_ps(), b2 = _mm512_setzero_ps();
-      __m512 a3 = _mm512_setzero_ps(), b3 = _mm512_setzero_ps();
+  constexpr int kRows = 8;
+  const int n8 = n - n % kRows;
+  for (int j = 0; j < mp; j += kPad) {
+    for (int i = 0; i < n8; i += kRows) {
+      const float* xi = x + static_cast<std::size_t>(i) * d;
+      __m512 a[kRows], b[kRows];
+      for (int r = 0; r < kRows; ++r) a[r] = b[r] = _mm512_setzero_ps();
       const float* s = st + j;
       for (int k = 0; k < d; ++k, s += mp) {
         const __m512 lo = _mm512_loadu_ps(s), hi = _mm512_loadu_ps(s + 16);
-        __m512 v = _mm512_set1_ps(x0[k]);
-        a0 = _mm512_fmadd_ps(v, lo, a0);
-        b0 = _mm512_fmadd_ps(v, hi, b0);
-        v = _mm512_set1_ps(x1[k]);
-        a1 = _mm512_fmadd_ps(v, lo, a1);
-        b1 = _mm512_fmadd_ps(v, hi, b1);
-        v = _mm512_set1_ps(x2[k]);
-        a2 = _mm512_fmadd_ps(v, lo, a2);
-        b2 = _mm512_fmadd_ps(v, hi, b2);
-        v = _mm512_set1_ps(x3[k]);
-        a3 = _mm512_fmadd_ps(v, lo, a3);
-        b3 = _mm512_fmadd_ps(v, hi, b3);
+        for (int r = 0; r < kRows; ++r) {
+          const __m512 v = _mm512_set1_ps(xi[static_cast<std::size_t>(r) * d + k]);
+          a[r] = _mm512_fmadd_ps(v, lo, a[r]);
+          b[r] = _mm512_fmadd_ps(v, hi, b[r]);
+        }
       }
       float* o = out + static_cast<std::size_t>(i) * mp + j;
-      _mm512_storeu_ps(o, a0);
-      _mm512_storeu_ps(o + 16, b0);
-      _mm512_storeu_ps(o + mp, a1);
-      _mm512_storeu_ps(o + mp + 16, b1);
-      _mm512_storeu_ps(o + 2 * mp, a2);
-      _mm512_storeu_ps(o + 2 * mp + 16, b2);
-      _mm512_storeu_ps(o + 3 * mp, a3);
-      _mm512_storeu_ps(o + 3 * mp + 16, b3);
+      for (int r = 0; r < kRows; ++r) {
+        _mm512_storeu_ps(o + static_cast<std::size_t>(r) * mp, a[r]);
+        _mm512_storeu_ps(o + static_cast<std::size_t>(r) * mp + 16, b[r]);
+      }
     }
   }
-  for (; i < n; ++i) {
+  for (int i = n8; i < n; ++i) {
     const float* xi = x + static_cast<std::size_t>(i) * d;
     for (int j = 0; j < mp; j += kPad) {
       __m512 a = _mm512_setzero_ps(), b = _mm512_setzero_ps();
