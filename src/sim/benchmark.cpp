@@ -98,6 +98,10 @@ RoundRecord runRound(const RoundScene& start, const GraspMethod& method, const G
   }
   Scene scene = start.scene;
   rec.objects_placed = static_cast<int>(scene.objects.size());
+  for (const SceneObject& o : scene.objects) {
+    if (o.id >= static_cast<int>(rec.objects.size())) rec.objects.resize(o.id + 1);
+    rec.objects[o.id] = o.model->name;
+  }
   rec.camera = cameraPose(params.camera, 0);
   const Eigen::Isometry3d cam0_T_cam1 = rec.camera.inverse() * cameraPose(params.camera, 1);
   View view;
@@ -313,6 +317,7 @@ std::string benchmarkJson(const BenchmarkResult& result, const BenchmarkParamete
         {"scene_seed", r.scene_seed},
         {"objects_placed", r.objects_placed},
         {"objects_removed", r.objects_removed},
+        {"objects", r.objects},
         {"attempts", r.attempts.size()},
         {"successes", r.successes()},
         {"gsr", r.attempts.empty() ? 0.0 : static_cast<double>(r.successes()) / r.attempts.size()},

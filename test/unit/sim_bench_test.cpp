@@ -214,7 +214,17 @@ TEST(SimBench, GsrDrAndFailureCountsInResultsJson) {
   for (const auto& round : j["rounds"]) {
     placed += round["objects_placed"].get<int>();
     removed += round["objects_removed"].get<int>();
+    // The placed objects by scene id: 3 procedural kinds, each named "<kind>_<seed>".
+    ASSERT_EQ(round["objects"].size(), 3u);
+    for (const auto& name : round["objects"]) {
+      const std::string n = name;
+      EXPECT_TRUE(n.rfind("box_", 0) == 0 || n.rfind("cylinder_", 0) == 0 ||
+                  n.rfind("sphere_", 0) == 0)
+          << n;
+    }
     for (const auto& g : round["grasps"]) {
+      for (const auto& id : g["held_ids"])
+        EXPECT_LT(id.get<std::size_t>(), round["objects"].size());  // names every held object
       ++attempts;
       const std::string res = g["result"];
       successes += res == "success";

@@ -45,6 +45,7 @@ struct RoundRecord {
   std::uint64_t scene_seed = 0;
   int objects_placed = 0;
   int objects_removed = 0;
+  std::vector<std::string> objects;  ///< the placed objects' names, by scene id (held_ids)
   std::vector<AttemptRecord> attempts;
   std::string stop_reason;  ///< cleared, no_grasp, consecutive_failures, max_attempts,
                             ///< detector_error, scene_error, resettle_error, error
