@@ -81,6 +81,18 @@ RoundScene makeRoundScene(const ObjectSet& objects, const BenchmarkParameters& p
   return out;
 }
 
+// The first grasp of the method's list in the clear_table task's order: not near a failed one
+// first (radius 0: the first grasp).
+std::size_t demotedFailures(const std::vector<Grasp>& grasps, const FailedGrasps& failed) {
+  if (failed.size() == 0) return 0;
+  std::vector<Eigen::Vector3d> centers, closings;
+  for (const Grasp& g : grasps) {
+    centers.push_back(g.center);
+    closings.push_back(g.closing);
+  }
+  return failed.order(centers, closings).front();
+}
+
 RoundRecord runRound(const RoundScene& start, const GraspMethod& method, const GraspJudge& judge,
                      const DepthSensor& sensor, const BenchmarkParameters& params, int round,
                      int worker) {
@@ -113,7 +125,8 @@ RoundRecord runRound(const RoundScene& start, const GraspMethod& method, const G
   TaskLimits limits;
   limits.max_attempts = std::max(1, 2 * rec.objects_placed + params.extra_attempts);
   limits.max_consecutive_failures = params.max_consecutive_failures;
-  TaskLoop loop(limits);  // the stop rules of the clear_table task
+  TaskLoop loop(limits);                      // the stop rules of the clear_table task
+  FailedGrasps failed(params.failed_grasps);  // and its demotion of failed grasps
   for (int attempt = 0;; ++attempt) {
     if (const auto stop = loop.beforeAttempt(static_cast<int>(scene.objects.size()), false)) {
       rec.stop_reason = benchmarkStopName(*stop);
@@ -158,7 +171,8 @@ RoundRecord runRound(const RoundScene& start, const GraspMethod& method, const G
       break;
     }
     a.grasps_proposed = static_cast<int>(proposal.grasps.size());
-    a.grasp = proposal.grasps.front();
+    a.rank = static_cast<int>(demotedFailures(proposal.grasps, failed));
+    a.grasp = proposal.grasps[static_cast<std::size_t>(a.rank)];
     t = std::chrono::steady_clock::now();
     Scene after;  // pushed stays pushed: the next attempt sees the scene as physics left it
     try {
@@ -174,6 +188,10 @@ RoundRecord runRound(const RoundScene& start, const GraspMethod& method, const G
     scene = std::move(after);  // held objects removed, the others settled where they were pushed
     const int held = static_cast<int>(a.judged.held_ids.size());
     rec.objects_removed += held;
+    if (held > 0)
+      failed.clear();  // the scene has changed
+    else
+      failed.remember(a.grasp.center, a.grasp.closing);
     if (const auto stop = loop.afterAttempt(attemptOutcome(a.judged.outcome), held)) {
       rec.stop_reason = benchmarkStopName(*stop);
       break;
@@ -217,6 +235,8 @@ BenchmarkResult runBenchmark(const ObjectSet& objects,
                                                 std::to_string(params.views) + ")");
   if (params.max_consecutive_failures <= 0)
     throw SimError(SimErrorCode::kBadInput, "the stop rule needs at least 1 consecutive failure");
+  if (!(params.failed_grasps.radius >= 0.0 && params.failed_grasps.angle >= 0.0))
+    throw SimError(SimErrorCode::kBadInput, "the failed-grasp radius and angle must be >= 0");
   const auto t0 = std::chrono::steady_clock::now();
   BenchmarkResult result;
   // Every method sees the same scenes: each is generated (and settled) once.
@@ -283,6 +303,8 @@ std::string benchmarkJson(const BenchmarkResult& result, const BenchmarkParamete
                      {"threads", params.threads},
                      {"gripper", gripper},
                      {"max_consecutive_failures", params.max_consecutive_failures},
+                     {"failed_grasp_radius", params.failed_grasps.radius},
+                     {"failed_grasp_angle_deg", params.failed_grasps.angle * 180.0 / kPi},
                      {"views", params.views},
                      {"camera", toString(params.camera)}};
   for (int v = 0; v < params.views; ++v) {
@@ -338,6 +360,7 @@ std::string benchmarkJson(const BenchmarkResult& result, const BenchmarkParamete
                               {"opening_width", a.grasp.opening_width},
                               {"score", a.grasp.score},
                               {"grasps_proposed", a.grasps_proposed},
+                              {"rank", a.rank},
                               {"render_ms", a.render_ms},
                               {"detection_ms", a.detect_ms},
                               {"judge_ms", a.judge_ms}});
@@ -461,7 +484,12 @@ void writeBenchmarkReport(const BenchmarkResult& result, const BenchmarkParamete
      << "`) -> detect -> judge the best grasp -> remove the held objects -> repeat until the table "
         "is "
         "clear, no grasp is found, or "
-     << params.max_consecutive_failures << " consecutive failures.\n\n"
+     << params.max_consecutive_failures << " consecutive failures.";
+  if (params.failed_grasps.radius > 0.0)
+    md << " As in the clear_table task, until an object is removed a method's grasps within "
+       << params.failed_grasps.radius * 100.0 << " cm of a failed one (closing axis within "
+       << params.failed_grasps.angle * 180.0 / kPi << " deg) are tried after its others.";
+  md << "\n\n"
      << "| method | GSR | DR | attempts | approach collision | empty | slipped | failed rounds | "
         "detection [ms] | judge, median [ms] | round [s] |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|\n";

@@ -106,7 +106,57 @@ class RecordingMethod : public GraspMethod {
   mutable std::vector<View> views_;
 };
 
+/// A test method: a grasp in the air first (always empty), then the highest-point grasp.
+class AirFirstMethod : public GraspMethod {
+ public:
+  std::string name() const override { return "air-first"; }
+  Proposal propose(const View& view, Rng& rng) const override {
+    Proposal p = highest_.propose(view, rng);
+    Grasp air;
+    air.center = Eigen::Vector3d(0.25, 0.25, 0.5);
+    air.opening_width = 0.08;
+    p.grasps.insert(p.grasps.begin(), air);
+    return p;
+  }
+
+ private:
+  HighestTopGrasp highest_{0.08};
+};
+
 }  // namespace
+
+// The clear_table task's rule in the benchmark: after the air grasp fails, the next attempt
+// takes the method's second grasp; with the rule off (radius 0) the air grasp is repeated.
+TEST(SimBench, FailedGraspsAreTriedLastAsInTheClearTableTask) {
+  BenchmarkParameters p;
+  p.scene.type = SceneType::kSingle;
+  p.rounds = 3;
+  p.seed = 1;
+  const ObjectSet set = ObjectSet::fromSpec("procedural:box");
+  const auto method = std::make_shared<AirFirstMethod>();
+  const BenchmarkResult on = runBenchmark(set, {method}, GraspJudge(generic()), DepthSensor(), p);
+  for (const RoundRecord& r : on.rounds) {
+    ASSERT_EQ(r.attempts.size(), 2u) << r.stop_reason;  // air, then cleared or 2 failures
+    EXPECT_EQ(r.attempts[0].rank, 0);
+    EXPECT_EQ(r.attempts[0].judged.outcome, GraspOutcome::kEmpty);
+    EXPECT_EQ(r.attempts[1].rank, 1);
+    EXPECT_LT(r.attempts[1].grasp.center.z(), 0.3);  // on the box, not the air grasp again
+  }
+  EXPECT_GE(on.summaries[0].successes, 1);  // seed 1: a box narrow enough is lifted
+  const nlohmann::json j = nlohmann::json::parse(benchmarkJson(on, p, "g"));
+  EXPECT_EQ(j["rounds"][0]["grasps"][1]["rank"], 1);
+  EXPECT_DOUBLE_EQ(j["parameters"]["failed_grasp_radius"].get<double>(), 0.02);
+  p.failed_grasps.radius = 0.0;
+  const BenchmarkResult off = runBenchmark(set, {method}, GraspJudge(generic()), DepthSensor(), p);
+  for (const RoundRecord& r : off.rounds) {
+    ASSERT_EQ(r.attempts.size(), 2u);
+    for (const AttemptRecord& a : r.attempts) {
+      EXPECT_EQ(a.rank, 0);
+      EXPECT_EQ(a.judged.outcome, GraspOutcome::kEmpty);
+    }
+  }
+  EXPECT_EQ(off.summaries[0].successes, 0);
+}
 
 TEST(SimBench, DefaultProtocolIsTheSideViewBenchmark) {
   const BenchmarkParameters p;

@@ -7,6 +7,7 @@
 #include "haf_grasp/sim/grasp_judge.hpp"
 #include "haf_grasp/sim/grasp_method.hpp"
 #include "haf_grasp/sim/scene.hpp"
+#include "haf_grasp/sim/world_task.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -26,15 +27,19 @@ struct BenchmarkParameters {
   CameraSetup camera =
       CameraSetup::kSideView;  ///< default: the published benchmark's single side view
   int extra_attempts = 2;      ///< at most 2 * objects + extra_attempts attempts per round
-  int scene_images = 3;        ///< rounds whose first view is drawn in the report
-  std::string work_dir;        ///< where views are written for methods that need files
-  bool keep_views = false;     ///< keep those files (otherwise deleted after use)
+  /// The clear_table task's rule: until an object is removed, a method's grasps near one that
+  /// failed are tried after the others (radius 0: off, the method's first grasp every time).
+  FailedGraspParameters failed_grasps;
+  int scene_images = 3;     ///< rounds whose first view is drawn in the report
+  std::string work_dir;     ///< where views are written for methods that need files
+  bool keep_views = false;  ///< keep those files (otherwise deleted after use)
 };
 
 struct AttemptRecord {
   int index = 0;
   Grasp grasp;  ///< world frame
   int grasps_proposed = 0;
+  int rank = 0;  ///< index of the executed grasp in the method's list (> 0: failed ones demoted)
   JudgeResult judged;
   double render_ms = 0, detect_ms = 0, judge_ms = 0;  ///< wall clock
 };

@@ -37,6 +37,8 @@ const char* kUsage =
     "                 [--gripper YAML (default config/grippers/generic_8cm.yaml)]\n"
     "                 [--views 1|2 (default 1)] [--camera side|head (default side)] "
     "[--max-failures N (default 2)]\n"
+    "                 [--failed-radius R (m, default 0.02: grasps near a failed one go last; 0 = "
+    "off)]\n"
     "                 [--threads T] [--keep-views] --out DIR\n"
     "  haf_sim oracle --objects DIR|procedural[:kind,...] [--poses K (default 3)] [--gripper "
     "YAML|NAME] [--seed S]\n"
@@ -236,6 +238,8 @@ int cmdBench(const Args& a) {
   if (p.rounds <= 0) throw UsageError("--rounds must be positive");
   if (p.views != 1 && p.views != 2) throw UsageError("--views must be 1 or 2");
   if (p.max_consecutive_failures <= 0) throw UsageError("--max-failures must be positive");
+  p.failed_grasps.radius = a.number("failed-radius", p.failed_grasps.radius);
+  if (!(p.failed_grasps.radius >= 0.0)) throw UsageError("--failed-radius must be >= 0 m");
   if (p.scene.num_objects <= 0)
     throw SimError(SimErrorCode::kNoObjects, "--objects-per-scene must be positive (zero objects)");
   const std::string out = a.get("out");
