@@ -20,7 +20,8 @@ max_grasps: 10              # grasps returned, best first
 search_size_x: 0.0          # [m] search area along the grasp frame x; 0 = automatic
 search_size_y: 0.0          # [m] along y; 0 = automatic
 max_auto_search_size: 0.60  # [m] cap of each side of the automatic search area
-min_center_height: 0.02     # [m] grasp centres lower than this above the table are not tested
+min_center_height: 0.02     # [m] grasp centres lower than this above the table are not tested, except
+flat_object_height: 0.01    # [m] flat objects: centres down to this, 1 cm above their window's lowest cell
 max_opening_width: 0.10     # [m] fully open gripper (the model was trained for 0.10)
 threads: 0                  # detector worker threads; 0 = all cores
 use_prefilter: true         # classify through the model's first stage (prefilter.svm) when it has one

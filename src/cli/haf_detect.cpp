@@ -36,6 +36,7 @@ const char* kUsageText =
     "Z]\n"
     "                  [--search-size SX SY] [--profile top|full] [--png FILE] [--model DIR]\n"
     "                  [--max-time S] [--threshold Q] [--threads N] [--min-height M] "
+    "[--flat-height M] "
     "[--no-prefilter]";
 
 using cli::number;
@@ -48,6 +49,7 @@ int run(const std::vector<std::string>& args) {
   Eigen::Vector2d size(0, 0);
   int top_k = p.top_k, threads = 0;
   double max_time = p.max_time, threshold = 0.0, min_height = p.min_center_height;
+  double flat_height = p.flat_object_height;
   bool use_prefilter = true;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -89,6 +91,8 @@ int run(const std::vector<std::string>& args) {
       threads = static_cast<int>(t);
     } else if (a == "--min-height") {
       min_height = number(a, value());
+    } else if (a == "--flat-height") {
+      flat_height = number(a, value());
     } else if (a == "--no-prefilter") {
       use_prefilter = false;
     } else if (!a.empty() && a[0] == '-') {
@@ -115,6 +119,7 @@ int run(const std::vector<std::string>& args) {
   p.quality_threshold = threshold;
   p.threads = threads;
   p.min_center_height = min_height;
+  p.flat_object_height = flat_height;
   p.use_prefilter = use_prefilter;
   if (!pose_path.empty()) {
     p.table_from_input_set = true;

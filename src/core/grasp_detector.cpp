@@ -277,6 +277,9 @@ void DetectorParameters::validate() const {
   if (picks_per_hypothesis < 1) bad("picks_per_hypothesis must be >= 1");
   if (!(suppression_radius >= 0.0)) bad("suppression_radius must be >= 0 m");
   if (!std::isfinite(min_center_height)) bad("min_center_height must be finite");
+  if (!std::isfinite(flat_object_height)) bad("flat_object_height must be finite");
+  if (!(flat_object_prominence >= 0.0 && std::isfinite(flat_object_prominence)))
+    bad("flat_object_prominence must be >= 0 m");
   if (!(max_opening_width > 0.0)) bad("max_opening_width must be > 0 m");
   if (threads < 0) bad("threads must be >= 0");
   if (table_from_input_set) {
@@ -449,6 +452,8 @@ HypothesisGrids GraspDetector::run(const Prepared& prep, const Hypothesis& h,
   wp.cell_size = params_.cell_size;
   wp.window = features_.window();
   wp.min_center_height = params_.min_center_height;
+  wp.flat_object_height = params_.flat_object_height;
+  wp.flat_object_prominence = params_.flat_object_prominence;
   out.grid = buildWindowGrid(prep.points, prep.area, h, wp);
   if (cpu_ms) (*cpu_ms)["grid"] += msSince(t0);
 

@@ -6,7 +6,7 @@
 
 namespace haf_grasp {
 
-bool WindowGrid::cornerCenter(int r, int c, Eigen::Vector3d& center) const {
+float WindowGrid::cornerTop(int r, int c) const {
   float top = -std::numeric_limits<float>::infinity();
   const int nc = cols();
   for (int rr = r - 1; rr <= r; ++rr)
@@ -14,12 +14,49 @@ bool WindowGrid::cornerCenter(int r, int c, Eigen::Vector3d& center) const {
       if (rr < 0 || cc < 0 || rr >= rows() || cc >= nc) continue;
       if (occupied[static_cast<std::size_t>(rr) * nc + cc]) top = std::max(top, heights(rr, cc));
     }
+  return top;
+}
+
+bool WindowGrid::cornerCenter(int r, int c, Eigen::Vector3d& center) const {
+  const float top = cornerTop(r, c);
   if (!std::isfinite(top)) return false;
   const Eigen::Vector3d g((origin_x + c * cell_size) / scale_x, origin_y + r * cell_size,
                           top + z_shift);
   center = table_from_grasp * g;
   return true;
 }
+
+namespace {
+
+// Lowest observed cell of every window (top-left cell (r0, c0), row-major over the
+// (rows - window + 1) x (cols - window + 1) positions; +inf where the window saw nothing):
+// a separable minimum filter, rows first.
+std::vector<float> windowFloors(const WindowGrid& g, int window) {
+  const int rows = g.rows(), cols = g.cols();
+  const int pr = rows - window + 1, pc = cols - window + 1;
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<float> along_row(static_cast<std::size_t>(rows) * pc, inf);
+  for (int r = 0; r < rows; ++r)
+    for (int c0 = 0; c0 < pc; ++c0) {
+      float m = inf;
+      for (int k = 0; k < window; ++k) {
+        const std::size_t i = static_cast<std::size_t>(r) * cols + c0 + k;
+        if (g.occupied[i]) m = std::min(m, g.heights(r, c0 + k));
+      }
+      along_row[static_cast<std::size_t>(r) * pc + c0] = m;
+    }
+  std::vector<float> floors(static_cast<std::size_t>(pr) * pc, inf);
+  for (int r0 = 0; r0 < pr; ++r0)
+    for (int c0 = 0; c0 < pc; ++c0) {
+      float m = inf;
+      for (int k = 0; k < window; ++k)
+        m = std::min(m, along_row[static_cast<std::size_t>(r0 + k) * pc + c0]);
+      floors[static_cast<std::size_t>(r0) * pc + c0] = m;
+    }
+  return floors;
+}
+
+}  // namespace
 
 WindowGrid buildWindowGrid(const std::vector<Eigen::Vector3f>& table_points, const SearchArea& area,
                            const Hypothesis& h, const WindowGridParameters& params) {
@@ -92,13 +129,21 @@ WindowGrid buildWindowGrid(const std::vector<Eigen::Vector3f>& table_points, con
   out.heights = grid.heights().array() - static_cast<float>(out.z_shift);
   out.accumulated.compute(out.heights);
 
+  const bool flat_objects = params.flat_object_height < params.min_center_height;
+  std::vector<float> floors;  // computed when the first low window needs them
+  const int positions = cols - params.window + 1;
   for (int r = half; r <= rows - half; ++r) {
     for (int c = half; c <= cols - half; ++c) {
       Window w;
-      if (!out.cornerCenter(r, c, w.center)) continue;
-      if (w.center.z() < params.min_center_height || !area.contains(w.center)) continue;
+      if (!out.cornerCenter(r, c, w.center) || !area.contains(w.center)) continue;
       w.row0 = r - half;
       w.col0 = c - half;
+      if (w.center.z() < params.min_center_height) {
+        if (!flat_objects || w.center.z() < params.flat_object_height) continue;
+        if (floors.empty()) floors = windowFloors(out, params.window);
+        const float floor = floors[static_cast<std::size_t>(w.row0) * positions + w.col0];
+        if (!(out.cornerTop(r, c) - floor >= params.flat_object_prominence)) continue;
+      }
       out.windows.push_back(w);
     }
   }

@@ -28,6 +28,8 @@ const ScalarFields<DetectorParameters>& detectorFields() {
        {"max_auto_search_size", &DetectorParameters::max_auto_search_size},
        {"suppression_radius", &DetectorParameters::suppression_radius},
        {"min_center_height", &DetectorParameters::min_center_height},
+       {"flat_object_height", &DetectorParameters::flat_object_height},
+       {"flat_object_prominence", &DetectorParameters::flat_object_prominence},
        {"max_opening_width", &DetectorParameters::max_opening_width}},
       {{"top_k", &DetectorParameters::top_k},
        {"picks_per_hypothesis", &DetectorParameters::picks_per_hypothesis},

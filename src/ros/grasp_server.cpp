@@ -45,6 +45,7 @@ GraspServerConfig toConfig(const ServerParameters& p) {
   c.search_size_y = p.search_size_y;
   c.max_auto_search_size = p.max_auto_search_size;
   c.min_center_height = p.min_center_height;
+  c.flat_object_height = p.flat_object_height;
   c.max_opening_width = p.max_opening_width;
   c.threads = p.threads;
   c.model_dir = p.model_dir;
@@ -69,6 +70,7 @@ ServerParameters fromConfig(const GraspServerConfig& c, ServerParameters p) {
   p.search_size_y = c.search_size_y;
   p.max_auto_search_size = c.max_auto_search_size;
   p.min_center_height = c.min_center_height;
+  p.flat_object_height = c.flat_object_height;
   p.max_opening_width = c.max_opening_width;
   p.threads = c.threads;
   p.model_dir = c.model_dir;
@@ -124,6 +126,7 @@ DetectorParameters detectorParameters(const CalcGraspsGoal& goal, const ServerPa
       goal.quality_threshold != 0.0f ? goal.quality_threshold : sp.quality_threshold;
   p.max_auto_search_size = sp.max_auto_search_size;
   p.min_center_height = sp.min_center_height;
+  p.flat_object_height = sp.flat_object_height;
   p.max_opening_width = sp.max_opening_width;
   p.threads = sp.threads;
   try {

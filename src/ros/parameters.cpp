@@ -43,6 +43,8 @@ void ServerParameters::validate() const {
   inRange("max_auto_search_size", max_auto_search_size, lo.max_auto_search_size,
           hi.max_auto_search_size, " m");
   inRange("min_center_height", min_center_height, lo.min_center_height, hi.min_center_height, " m");
+  inRange("flat_object_height", flat_object_height, lo.flat_object_height, hi.flat_object_height,
+          " m");
   inRange("max_opening_width", max_opening_width, lo.max_opening_width, hi.max_opening_width, " m");
   inRange("threads", threads, lo.threads, hi.threads);
   inRange("marker_grippers", markers.grippers, lo.marker_grippers, hi.marker_grippers);
@@ -65,6 +67,7 @@ ServerParameters ServerParameters::read(const ros::NodeHandle& pnh, ParamReader*
   r.get("search_size_y", p.search_size_y);
   r.get("max_auto_search_size", p.max_auto_search_size);
   r.get("min_center_height", p.min_center_height);
+  r.get("flat_object_height", p.flat_object_height);
   r.get("max_opening_width", p.max_opening_width);
   r.get("threads", p.threads);
   r.get("use_prefilter", p.use_prefilter);

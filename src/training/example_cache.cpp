@@ -82,6 +82,8 @@ std::uint64_t examplesFingerprint(const JudgedDatasetParameters& d, std::uint64_
   f.add(std::int64_t{d.votes}).add(d.vote_shift).add(d.vote_angle).add(d.hard_case_fraction);
   f.add(d.search_half).add(d.grid.cell_size).add(std::int64_t{d.grid.window});
   f.add(d.grid.min_center_height);
+  if (d.grid.flat_object_height < d.grid.min_center_height)  // old fingerprints when off
+    f.add(std::string("flat")).add(d.grid.flat_object_height).add(d.grid.flat_object_prominence);
   const sim::GripperParameters& g = d.gripper;
   f.add(g.name).add(g.max_opening).add(g.finger_width).add(g.finger_depth);
   f.add(g.finger_thickness).add(g.palm_width).add(g.palm_height).add(g.palm_depth);

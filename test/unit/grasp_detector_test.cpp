@@ -183,6 +183,12 @@ TEST(GraspDetector, BadInputIsAnErrorNotAnEmptyResult) {
   p = DetectorParameters::top();
   p.width_fractions = {1.5};
   EXPECT_THROW(detector(p), std::invalid_argument);
+  p = DetectorParameters::top();
+  p.flat_object_prominence = -0.01;
+  EXPECT_THROW(detector(p), std::invalid_argument);
+  p = DetectorParameters::top();
+  p.flat_object_height = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(detector(p), std::invalid_argument);
 }
 
 TEST(GraspDetector, ProgressReportsEveryHypothesisOnce) {
@@ -257,10 +263,10 @@ TEST(GraspDetector, RealCloudsTopGraspIsOnAnObject) {
       if (!std::isfinite(p.z)) continue;
       if (std::hypot(p.x - g.center.x(), p.y - g.center.y()) > 0.01) continue;
       highest = std::max(highest, static_cast<double>(p.z));
-      near_object_points += p.z >= 0.02;
+      near_object_points += p.z >= 0.01;  // flat objects count from 1 cm (flat_object_height)
     }
     EXPECT_GE(near_object_points, 3);
-    EXPECT_GE(g.center.z(), 0.02);
+    EXPECT_GE(g.center.z(), 0.01);
     EXPECT_NEAR(g.center.z(), highest, 0.015);  // on the observed top surface
   }
 }

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 using namespace haf_grasp;
@@ -17,7 +18,47 @@ std::vector<Eigen::Vector3f> randomScene() {
   return pts;
 }
 
+// A table of points every 2.5 mm (never on a 1 cm cell border) at z = table_z over
+// [-0.15, 0.15]^2 and, where |x| < 3 cm and |y| < 1 cm (6 x 2 cells), a slab with its top at
+// slab_z instead (slab_z < 0: none).
+std::vector<Eigen::Vector3f> slabOnTable(float table_z, float slab_z) {
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = -60; i < 60; ++i)
+    for (int j = -60; j < 60; ++j) {
+      const float x = 0.00125f + 0.0025f * i, y = 0.00125f + 0.0025f * j;
+      const bool on_slab = slab_z >= 0.0f && std::abs(x) < 0.03f && std::abs(y) < 0.01f;
+      pts.emplace_back(x, y, on_slab ? slab_z : table_z);
+    }
+  return pts;
+}
+
+int windowCount(const std::vector<Eigen::Vector3f>& pts, const WindowGridParameters& wp) {
+  SearchArea area;
+  area.size = Eigen::Vector2d(0.2, 0.2);
+  area.zmax = 0.02;
+  return static_cast<int>(buildWindowGrid(pts, area, Hypothesis{}, wp).windows.size());
+}
+
 }  // namespace
+
+// Windows below min_center_height (2 cm) are candidates when they show a flat object: a
+// 1.5 cm slab on the table (1.5 cm above its window's lowest cell), not a table seen 1.5 cm
+// too high, nor a slab only 0.7 cm above the table around it.
+TEST(WindowGrid, FlatObjectsBelowMinHeightButNotARaisedTable) {
+  WindowGridParameters wp;  // 2 cm, flat objects from 1 cm with 1 cm prominence
+  // The slab's 6 x 2 cells and the corners between them: 7 x 3 window centres (the corners
+  // on its border see a slab cell too) at 1.5 cm.
+  EXPECT_EQ(windowCount(slabOnTable(0.0f, 0.015f), wp), 7 * 3);
+  EXPECT_EQ(windowCount(slabOnTable(0.015f, -1.0f), wp), 0);   // raised table, no step
+  EXPECT_EQ(windowCount(slabOnTable(0.008f, 0.015f), wp), 0);  // 0.7 cm step
+  EXPECT_EQ(windowCount(slabOnTable(0.0f, 0.009f), wp), 0);    // below flat_object_height
+  WindowGridParameters off = wp;
+  off.flat_object_height = off.min_center_height;  // the rule switched off
+  EXPECT_EQ(windowCount(slabOnTable(0.0f, 0.015f), off), 0);
+  WindowGridParameters lenient = wp;
+  lenient.flat_object_prominence = 0.005;
+  EXPECT_EQ(windowCount(slabOnTable(0.008f, 0.015f), lenient), 7 * 3);
+}
 
 // The grid equals the definition: rotate each point into the grasp frame, scale x by
 // 1/width_fraction, keep the highest z per cell (HeightGrid::addPoint).
@@ -51,9 +92,20 @@ TEST(WindowGrid, EqualsTransformThenBinForEveryHypothesis) {
     EXPECT_LE(mismatched, 2);
     EXPECT_LT(max_diff, 1e-4);
     EXPECT_EQ(h.tilt == 0.0, g.z_shift == 0.0);
+    const WindowGridParameters wp;
     for (const Window& w : g.windows) {
-      EXPECT_GE(w.center.z(), 0.02);
       EXPECT_TRUE(area.contains(w.center));
+      if (w.center.z() >= wp.min_center_height) continue;
+      // A flat-object window: at least flat_object_height high, and its centre at least
+      // flat_object_prominence above the lowest observed cell of the window (brute force).
+      EXPECT_GE(w.center.z(), wp.flat_object_height);
+      float floor = std::numeric_limits<float>::infinity();
+      for (int r = w.row0; r < w.row0 + wp.window; ++r)
+        for (int c = w.col0; c < w.col0 + wp.window; ++c)
+          if (g.occupied[static_cast<std::size_t>(r) * g.cols() + c])
+            floor = std::min(floor, g.heights(r, c));
+      const int half = wp.window / 2;
+      EXPECT_GE(g.cornerTop(w.row0 + half, w.col0 + half) - floor, wp.flat_object_prominence);
     }
   }
 }

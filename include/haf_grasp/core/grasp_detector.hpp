@@ -57,9 +57,13 @@ struct DetectorParameters {
   int top_k = 10;                    ///< grasps returned (>= 1)
   int picks_per_hypothesis = 3;      ///< grasps taken from one (roll, tilt, width) grid
   double suppression_radius = 0.03;  ///< [m] min distance of two picks in one grid
-  double min_center_height = 0.02;   ///< [m] windows whose centre is lower are not classified
-  double max_opening_width = 0.10;   ///< [m] fully open gripper the model was trained for
-  bool fit_table = false;            ///< estimate the table plane (input is a camera frame)
+  double min_center_height = 0.02;   ///< [m] windows whose centre is lower are not classified ...
+  /// [m] ... unless it is at least this high and stands flat_object_prominence above the lowest
+  /// observed cell of its window (flat objects on the table; >= min_center_height: off).
+  double flat_object_height = 0.01;
+  double flat_object_prominence = 0.01;  ///< [m]
+  double max_opening_width = 0.10;       ///< [m] fully open gripper the model was trained for
+  bool fit_table = false;                ///< estimate the table plane (input is a camera frame)
   /// A known input -> table transform (e.g. tf, or a camera pose in a z-up world with the table
   /// at z = 0); used when table_from_input_set and not fit_table.
   bool table_from_input_set = false;

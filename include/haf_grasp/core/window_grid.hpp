@@ -32,6 +32,12 @@ struct WindowGridParameters {
   double cell_size = 0.01;          ///< [m]
   int window = 14;                  ///< [cells] feature window edge
   double min_center_height = 0.02;  ///< [m] windows whose centre (table frame) is lower are skipped
+  /// [m] ... except flat objects lying on the table (a knife, a marker, a pad): a window whose
+  /// centre is at least this high (and below min_center_height) is kept when its centre stands
+  /// flat_object_prominence above the lowest observed cell of its window. A table seen 1-2 cm
+  /// too high (a fit error, a cloth) has no such step. >= min_center_height: no flat objects.
+  double flat_object_height = 0.01;
+  double flat_object_prominence = 0.01;  ///< [m]
 };
 
 /// A candidate window: its top-left cell and its centre (the grid corner in the middle of
@@ -57,6 +63,8 @@ struct WindowGrid {
   /// Centre of the window whose middle is grid corner (r, c), table frame; false if none of
   /// the four cells around the corner received a point.
   bool cornerCenter(int r, int c, Eigen::Vector3d& center) const;
+  /// Highest observed height (grid frame) of the four cells around corner (r, c); -inf if none.
+  float cornerTop(int r, int c) const;
 };
 
 /// Builds the grid for `h` from table-frame points. Window rows/cols of a window centred on

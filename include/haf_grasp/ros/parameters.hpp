@@ -71,7 +71,9 @@ struct ServerParameters {
   double search_size_x = 0.0;          ///< [m] default search area; 0 = automatic
   double search_size_y = 0.0;          ///< [m]
   double max_auto_search_size = 0.60;  ///< [m] cap of each side of the automatic area
-  double min_center_height = 0.02;     ///< [m] lower window centres are not classified
+  double min_center_height = 0.02;     ///< [m] lower window centres are not classified, except
+  double flat_object_height = 0.01;    ///< [m] flat objects: centres this high, 1 cm above their
+                                       ///< window's lowest cell (>= min_center_height: off)
   double max_opening_width = 0.10;     ///< [m] fully open gripper (the model's)
   int threads = 0;                     ///< detector threads; 0 = all cores
   bool use_prefilter = true;  ///< classify through the model's prefilter.svm first (if it has one)
