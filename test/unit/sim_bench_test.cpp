@@ -373,6 +373,8 @@ TEST(SimBench, BothDetectorProfilesAreMethods) {
   EXPECT_EQ(s[0].at("attempts"), s[1].at("attempts"));
   EXPECT_EQ(s[0].at("successes"), s[1].at("successes"));
   EXPECT_THROW(HafMethod(model, "x", "top", -0.01), std::invalid_argument);
+  // The CLI's default protocol demotes failed grasps within 2 cm (a real number, not an integer).
+  EXPECT_DOUBLE_EQ(j.at("parameters").at("failed_grasp_radius").get<double>(), 0.02);
 }
 
 // The detector's openings are fractions of the judged gripper's (eq. 7): the generic 8 cm hand
@@ -495,6 +497,11 @@ TEST(SimCli, BadInputGivesDistinctExitCodesAndOneLine) {
   r = run("bench --scene pile --objects procedural --method highest --views 3 --out " + dir + "/b");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("--views must be 1 or 2"), std::string::npos) << r.output;
+
+  r = run("bench --scene pile --objects procedural --method highest --failed-radius -1 --out " +
+          dir + "/b");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--failed-radius must be >= 0 m"), std::string::npos) << r.output;
 
   r = run("bench --scene pile --objects procedural --method highest --camera top --out " + dir +
           "/b");

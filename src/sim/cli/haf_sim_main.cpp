@@ -238,7 +238,7 @@ int cmdBench(const Args& a) {
   if (p.rounds <= 0) throw UsageError("--rounds must be positive");
   if (p.views != 1 && p.views != 2) throw UsageError("--views must be 1 or 2");
   if (p.max_consecutive_failures <= 0) throw UsageError("--max-failures must be positive");
-  p.failed_grasps.radius = a.number("failed-radius", p.failed_grasps.radius);
+  p.failed_grasps.radius = a.real("failed-radius", p.failed_grasps.radius);
   if (!(p.failed_grasps.radius >= 0.0)) throw UsageError("--failed-radius must be >= 0 m");
   if (p.scene.num_objects <= 0)
     throw SimError(SimErrorCode::kNoObjects, "--objects-per-scene must be positive (zero objects)");
