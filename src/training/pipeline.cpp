@@ -223,7 +223,9 @@ PrefilterReport fitPrefilter(const PipelineParameters& p, const sim::ObjectSet& 
                              const std::string& out_dir, int& scenes_used) {
   const ModelFiles files = ModelFiles::inFolder(out_dir);
   auto full = std::make_shared<SvmClassifier>(files.model, files.range, features.size());
-  const GraspDetector detector(features, full, DetectorParameters::full());
+  DetectorParameters dp = DetectorParameters::full();
+  dp.flat_object_height = trainingGrid().flat_object_height;  // the training windows' rule
+  const GraspDetector detector(features, full, dp);
   const std::vector<Hypothesis> all = detector.hypotheses();
   sim::Rng rng(p.seed * 0x2545F4914F6CDD1Dull + 77);
   const int d = features.size(), half = features.window() / 2;

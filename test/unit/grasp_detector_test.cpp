@@ -504,6 +504,7 @@ TEST(GraspDetector, CascadeRecheckGivesTheFullModelsValueAtEveryPick) {
   DetectorParameters p = DetectorParameters::top();
   p.rolls = {0.0};
   p.threads = 1;
+  p.use_prefilter = false;  // `plain` is the full model alone (the model folder has a first stage)
   const GraspDetector plain = detector(p);
   const std::shared_ptr<const Classifier> svm =
       loadClassifier(ModelFiles::inFolder(kModelDir), plain.features().size(), false);

@@ -47,6 +47,13 @@ struct SceneMix {
   double single = 0.15, pile = 0.35, packed = 0.2, basket = 0.15, stacked = 0.15;
 };
 
+/// The training pipeline's window grid: the detector's, flat-object windows off.
+inline WindowGridParameters trainingGrid() {
+  WindowGridParameters g;
+  g.flat_object_height = g.min_center_height;
+  return g;
+}
+
 struct JudgedDatasetParameters {
   int scenes = 200;
   SceneMix mix;
@@ -75,8 +82,11 @@ struct JudgedDatasetParameters {
   double search_fraction = 0.0;
   std::vector<double> search_tilts{0.0, 0.3490658503988659, 0.6981317007977318};  ///< [rad]
   std::vector<double> search_widths{1.0, 0.5, 1.0 / 3.0};  ///< of the maximum opening
-  double search_half = 0.25;       ///< [m] windows inside [-h, h]^2 of the table
-  WindowGridParameters grid;       ///< the detector's grid (1 cm cells, 14 x 14 windows)
+  double search_half = 0.25;  ///< [m] windows inside [-h, h]^2 of the table
+  /// The detector's grid (1 cm cells, 14 x 14 windows), without its flat-object windows: the
+  /// model retrained with them was worse in clutter (README, doc/training.md), so the shipped
+  /// model is trained on windows >= 2 cm and the rule acts at detection only.
+  WindowGridParameters grid = trainingGrid();
   sim::GripperParameters gripper;  ///< the hand that executes the grasps (fully open)
   sim::JudgeParameters judge;
   int threads = 0;  ///< 0 = hardware concurrency; the result does not depend on it
