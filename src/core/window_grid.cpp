@@ -129,7 +129,9 @@ WindowGrid buildWindowGrid(const std::vector<Eigen::Vector3f>& table_points, con
   out.heights = grid.heights().array() - static_cast<float>(out.z_shift);
   out.accumulated.compute(out.heights);
 
-  const bool flat_objects = params.flat_object_height < params.min_center_height;
+  // Vertical hypotheses only: in a tilted grid the table itself rises across every window
+  // (14 cm x tan 20 deg = 5 cm), so any low window would stand "above" its lowest cell.
+  const bool flat_objects = params.flat_object_height < params.min_center_height && h.tilt == 0.0;
   std::vector<float> floors;  // computed when the first low window needs them
   const int positions = cols - params.window + 1;
   for (int r = half; r <= rows - half; ++r) {

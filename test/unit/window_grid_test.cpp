@@ -32,11 +32,12 @@ std::vector<Eigen::Vector3f> slabOnTable(float table_z, float slab_z) {
   return pts;
 }
 
-int windowCount(const std::vector<Eigen::Vector3f>& pts, const WindowGridParameters& wp) {
+int windowCount(const std::vector<Eigen::Vector3f>& pts, const WindowGridParameters& wp,
+                const Hypothesis& h = Hypothesis{}) {
   SearchArea area;
   area.size = Eigen::Vector2d(0.2, 0.2);
   area.zmax = 0.02;
-  return static_cast<int>(buildWindowGrid(pts, area, Hypothesis{}, wp).windows.size());
+  return static_cast<int>(buildWindowGrid(pts, area, h, wp).windows.size());
 }
 
 }  // namespace
@@ -58,6 +59,11 @@ TEST(WindowGrid, FlatObjectsBelowMinHeightButNotARaisedTable) {
   WindowGridParameters lenient = wp;
   lenient.flat_object_prominence = 0.005;
   EXPECT_EQ(windowCount(slabOnTable(0.008f, 0.015f), lenient), 7 * 3);
+  // Tilted hypotheses have no flat-object windows: their grid sees the table rise across each
+  // window, and every window centre here is below 2 cm.
+  EXPECT_EQ(windowCount(slabOnTable(0.0f, 0.015f), wp, Hypothesis{0.0, 0.349, 1.0}), 0);
+  // A narrowed vertical one has them: x scaled by 2 makes the slab 12 x 2 cells, 13 x 3 corners.
+  EXPECT_EQ(windowCount(slabOnTable(0.0f, 0.015f), wp, Hypothesis{0.0, 0.0, 0.5}), 13 * 3);
 }
 
 // The grid equals the definition: rotate each point into the grasp frame, scale x by

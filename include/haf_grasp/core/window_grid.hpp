@@ -36,6 +36,7 @@ struct WindowGridParameters {
   /// centre is at least this high (and below min_center_height) is kept when its centre stands
   /// flat_object_prominence above the lowest observed cell of its window. A table seen 1-2 cm
   /// too high (a fit error, a cloth) has no such step. >= min_center_height: no flat objects.
+  /// Vertical hypotheses only (a tilted grid sees the table rise across the window).
   double flat_object_height = 0.01;
   double flat_object_prominence = 0.01;  ///< [m]
 };
