@@ -106,6 +106,14 @@ class RecordingMethod : public GraspMethod {
   mutable std::vector<View> views_;
 };
 
+BenchmarkParameters singleObjectRounds(int rounds, std::uint64_t seed) {
+  BenchmarkParameters p;
+  p.scene.type = SceneType::kSingle;
+  p.rounds = rounds;
+  p.seed = seed;
+  return p;
+}
+
 /// A test method: a grasp in the air first (always empty), then the highest-point grasp.
 class AirFirstMethod : public GraspMethod {
  public:
@@ -128,10 +136,7 @@ class AirFirstMethod : public GraspMethod {
 // The clear_table task's rule in the benchmark: after the air grasp fails, the next attempt
 // takes the method's second grasp; with the rule off (radius 0) the air grasp is repeated.
 TEST(SimBench, FailedGraspsAreTriedLastAsInTheClearTableTask) {
-  BenchmarkParameters p;
-  p.scene.type = SceneType::kSingle;
-  p.rounds = 3;
-  p.seed = 1;
+  BenchmarkParameters p = singleObjectRounds(3, 1);
   const ObjectSet set = ObjectSet::fromSpec("procedural:box");
   const auto method = std::make_shared<AirFirstMethod>();
   const BenchmarkResult on = runBenchmark(set, {method}, GraspJudge(generic()), DepthSensor(), p);
@@ -182,10 +187,7 @@ TEST(SimBench, DefaultProtocolIsTheSideViewBenchmark) {
 
 TEST(SimBench, TwoViewsShowTheFarSide) {
   // A sphere alone: its lower far half (as seen from the -y camera) is visible only to view 1.
-  BenchmarkParameters p;
-  p.scene.type = SceneType::kSingle;
-  p.rounds = 1;
-  p.seed = 8;
+  BenchmarkParameters p = singleObjectRounds(1, 8);
   const ObjectSet set = ObjectSet::fromSpec("procedural:sphere");
   const Scene scene = generateScene(set, p.scene, roundSeed(p.seed, 0));
   const Eigen::Vector3d c = scene.objects[0].pose.translation();
