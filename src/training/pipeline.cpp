@@ -224,7 +224,9 @@ PrefilterReport fitPrefilter(const PipelineParameters& p, const sim::ObjectSet& 
   const ModelFiles files = ModelFiles::inFolder(out_dir);
   auto full = std::make_shared<SvmClassifier>(files.model, files.range, features.size());
   DetectorParameters dp = DetectorParameters::full();
-  dp.flat_object_height = trainingGrid().flat_object_height;  // the training windows' rule
+  dp.min_center_height = p.train_data.grid.min_center_height;  // the training windows' rule
+  dp.flat_object_height = p.train_data.grid.flat_object_height;
+  dp.flat_object_prominence = p.train_data.grid.flat_object_prominence;
   const GraspDetector detector(features, full, dp);
   const std::vector<Hypothesis> all = detector.hypotheses();
   sim::Rng rng(p.seed * 0x2545F4914F6CDD1Dull + 77);
