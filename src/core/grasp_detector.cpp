@@ -281,6 +281,15 @@ void DetectorParameters::validate() const {
   if (!(flat_object_prominence >= 0.0 && std::isfinite(flat_object_prominence)))
     bad("flat_object_prominence must be >= 0 m");
   if (!(max_opening_width > 0.0)) bad("max_opening_width must be > 0 m");
+  const CenteringParameters& cp = centering;
+  if (!(cp.max_shift >= 0.0 && std::isfinite(cp.max_shift)))
+    bad("centering.max_shift must be >= 0 m");
+  for (double v : {cp.drop, cp.finger_width, cp.resolution})
+    if (!(v > 0.0 && std::isfinite(v)))
+      bad("centering.drop, finger_width and resolution must be > 0 m");
+  for (double v : {cp.finger_thickness, cp.clearance})
+    if (!(v >= 0.0 && std::isfinite(v)))
+      bad("centering.finger_thickness and clearance must be >= 0 m");
   if (threads < 0) bad("threads must be >= 0");
   if (table_from_input_set) {
     const Eigen::Matrix3d r = table_from_input.linear();
@@ -613,7 +622,9 @@ DetectionResult GraspDetector::detect(const pcl::PointCloud<pcl::PointXYZ>& clou
   });
   const Eigen::Isometry3d input_from_table = prep.table_from_input.inverse();
   for (std::size_t k = 0; k < all.size() && k < static_cast<std::size_t>(params_.top_k); ++k) {
-    const Grasp g = transformed(*all[k].g, input_from_table);
+    Grasp centred = *all[k].g;
+    centerGrasp(prep.points, centred, params_.centering);
+    const Grasp g = transformed(centred, input_from_table);
     if (k == 0) result.best_hypothesis = hyps[all[k].hyp];
     result.grasps.push_back(g);
   }

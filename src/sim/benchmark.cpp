@@ -134,6 +134,7 @@ RoundRecord runRound(const RoundScene& start, const GraspMethod& method, const G
     }
     AttemptRecord a;
     a.index = attempt;
+    for (const SceneObject& o : scene.objects) a.object_poses.emplace_back(o.id, o.pose);
     auto t = std::chrono::steady_clock::now();
     const DepthImage image = sensor.render(scene, rec.camera, mix(rec.scene_seed, 1000 + attempt));
     view.cloud = sensor.toCloud(image);
@@ -349,7 +350,14 @@ std::string benchmarkJson(const BenchmarkResult& result, const BenchmarkParamete
         {"generate_ms", r.generate_ms},
         {"total_ms", r.total_ms}};
     jr["grasps"] = nlohmann::json::array();
-    for (const auto& a : r.attempts)
+    for (const auto& a : r.attempts) {
+      nlohmann::json poses = nlohmann::json::array();
+      for (const auto& [id, pose] : a.object_poses) {
+        const Eigen::Quaterniond q(pose.rotation());
+        poses.push_back({{"id", id},
+                         {"position", vecJson(pose.translation())},
+                         {"orientation_wxyz", {q.w(), q.x(), q.y(), q.z()}}});
+      }
       jr["grasps"].push_back({{"attempt", a.index},
                               {"result", toString(a.judged.outcome)},
                               {"held_ids", a.judged.held_ids},
@@ -363,7 +371,9 @@ std::string benchmarkJson(const BenchmarkResult& result, const BenchmarkParamete
                               {"rank", a.rank},
                               {"render_ms", a.render_ms},
                               {"detection_ms", a.detect_ms},
-                              {"judge_ms", a.judge_ms}});
+                              {"judge_ms", a.judge_ms},
+                              {"objects", poses}});
+    }
     j["rounds"].push_back(jr);
   }
   return j.dump(1);

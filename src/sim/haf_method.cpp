@@ -8,7 +8,7 @@ namespace haf_grasp {
 namespace sim {
 
 HafMethod::HafMethod(const std::string& model_dir, std::string name, const std::string& profile,
-                     double max_opening)
+                     double max_opening, const CenteringParameters& centering)
     : name_(std::move(name)) {
   if (profile != "top" && profile != "full")
     throw std::invalid_argument("HafMethod: unknown profile '" + profile + "' (top, full)");
@@ -16,6 +16,7 @@ HafMethod::HafMethod(const std::string& model_dir, std::string name, const std::
   DetectorParameters params =
       profile == "full" ? DetectorParameters::full() : DetectorParameters::top();
   params.threads = 1;
+  params.centering = centering;
   if (max_opening > 0.0) params.max_opening_width = max_opening;
   detector_ = std::make_unique<GraspDetector>(GraspDetector::fromModelDir(model_dir, params));
 }

@@ -5,6 +5,7 @@
 
 #include "haf_grasp/core/classifier.hpp"
 #include "haf_grasp/core/features.hpp"
+#include "haf_grasp/core/grasp_centering.hpp"
 #include "haf_grasp/core/height_grid.hpp"
 #include "haf_grasp/core/table_frame.hpp"
 #include "haf_grasp/core/termination.hpp"
@@ -63,7 +64,10 @@ struct DetectorParameters {
   double flat_object_height = 0.01;
   double flat_object_prominence = 0.01;  ///< [m]
   double max_opening_width = 0.10;       ///< [m] fully open gripper the model was trained for
-  bool fit_table = false;                ///< estimate the table plane (input is a camera frame)
+  /// The returned grasps move along their closing axis to the middle of the object between
+  /// their fingers (centerGrasp(); centering.max_shift = 0: the window centres, as the paper).
+  CenteringParameters centering;
+  bool fit_table = false;  ///< estimate the table plane (input is a camera frame)
   /// A known input -> table transform (e.g. tf, or a camera pose in a z-up world with the table
   /// at z = 0); used when table_from_input_set and not fit_table.
   bool table_from_input_set = false;

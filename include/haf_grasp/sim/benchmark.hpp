@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace haf_grasp {
@@ -41,6 +42,9 @@ struct AttemptRecord {
   int grasps_proposed = 0;
   int rank = 0;  ///< index of the executed grasp in the method's list (> 0: failed ones demoted)
   JudgeResult judged;
+  /// World poses (world_T_object, the model's recentred frame) of the objects on the table
+  /// when the attempt began, by scene id: where the grasp was relative to what it missed.
+  std::vector<std::pair<int, Eigen::Isometry3d>> object_poses;
   double render_ms = 0, detect_ms = 0, judge_ms = 0;  ///< wall clock
 };
 

@@ -1,6 +1,7 @@
 // The HAF detector of haf_grasp_core as a benchmark method (in-process, no files).
 #pragma once
 
+#include "haf_grasp/core/grasp_centering.hpp"
 #include "haf_grasp/sim/grasp_method.hpp"
 
 #include <memory>
@@ -19,11 +20,12 @@ class HafMethod : public GraspMethod {
   /// The grasps go to the judge as the detector outputs them (approach, closing, opening).
   /// @p max_opening [m] is the judged gripper's full opening (the detector's
   /// max_opening_width: a width fraction f opens to f x max_opening, eq. 7); 0 keeps the
-  /// detector's default.
+  /// detector's default. @p centering: the detector's grasp centring (its defaults).
   /// @throw std::runtime_error naming the model file and the problem; std::invalid_argument
   ///        for an unknown profile or a negative opening.
   explicit HafMethod(const std::string& model_dir, std::string name = "haf",
-                     const std::string& profile = "top", double max_opening = 0.0);
+                     const std::string& profile = "top", double max_opening = 0.0,
+                     const CenteringParameters& centering = CenteringParameters());
   ~HafMethod() override;
   std::string name() const override { return name_; }
   /// The cloud is passed in the world (table) frame, z up, table at z = 0, NaNs removed.

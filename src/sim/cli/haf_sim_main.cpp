@@ -34,6 +34,10 @@ const char* kUsage =
     "[--model DIR (default data/model)]\n"
     "                 [--held-out-every K (mesh folders: only every K-th object by name, the "
     "training pipeline's test objects for K = 4)]\n"
+    "                 [--training-objects K (the other objects: the pipeline's training "
+    "objects, to tune on)]\n"
+    "                 [--center-shift M (haf methods' grasp centring, m, default 0.02; 0 = off)] "
+    "[--center-drop M (default 0.005)]\n"
     "                 [--gripper YAML (default config/grippers/generic_8cm.yaml)]\n"
     "                 [--views 1|2 (default 1)] [--camera side|head (default side)] "
     "[--max-failures N (default 2)]\n"
@@ -211,16 +215,18 @@ int cmdJudge(const Args& a) {
 }
 
 // Every k-th object of a mesh folder (sorted by name, the (k-1)-th, (2k-1)-th, ...): the
-// training pipeline's held-out test objects (training::splitObjects) for k = mesh_test_every.
-ObjectSet heldOut(ObjectSet all, int every_kth) {
+// training pipeline's held-out test objects (training::splitObjects) for k = mesh_test_every;
+// with @p training, the others (the pipeline's training objects).
+ObjectSet heldOut(ObjectSet all, int every_kth, bool training, const std::string& flag) {
   if (every_kth == 0) return all;
-  if (every_kth < 2) throw UsageError("--held-out-every must be >= 2");
-  if (all.models.empty()) throw UsageError("--held-out-every needs a mesh folder as --objects");
+  if (every_kth < 2) throw UsageError(flag + " must be >= 2");
+  if (all.models.empty()) throw UsageError(flag + " needs a mesh folder as --objects");
   std::sort(all.models.begin(), all.models.end(),
             [](const auto& x, const auto& y) { return x->name < y->name; });
   ObjectSet out;
   const auto k = static_cast<std::size_t>(every_kth);
-  for (std::size_t i = k - 1; i < all.models.size(); i += k) out.models.push_back(all.models[i]);
+  for (std::size_t i = 0; i < all.models.size(); ++i)
+    if (((i + 1) % k == 0) != training) out.models.push_back(all.models[i]);
   return out;
 }
 
@@ -248,9 +254,19 @@ int cmdBench(const Args& a) {
   const std::string gripper_path =
       a.has("gripper") ? gripperPath(a.get("gripper")) : defaultGripper();
   const GraspJudge judge(loadGripper(gripper_path));
-  const ObjectSet objects = heldOut(ObjectSet::fromSpec(a.get("objects")),
-                                    static_cast<int>(a.number("held-out-every", 0)));
+  if (a.has("held-out-every") && a.has("training-objects"))
+    throw UsageError("--held-out-every and --training-objects exclude each other");
+  const bool training = a.has("training-objects");
+  const std::string split_flag = training ? "--training-objects" : "--held-out-every";
+  const ObjectSet objects =
+      heldOut(ObjectSet::fromSpec(a.get("objects")),
+              static_cast<int>(a.number(split_flag.substr(2), 0)), training, split_flag);
   if (a.methods.empty()) throw UsageError("missing --method");
+  CenteringParameters centering;  // the detector's grasp centring, for the haf methods
+  centering.max_shift = a.real("center-shift", centering.max_shift);
+  centering.drop = a.real("center-drop", centering.drop);
+  if (!(centering.max_shift >= 0.0)) throw UsageError("--center-shift must be >= 0 m");
+  if (!(centering.drop > 0.0)) throw UsageError("--center-drop must be > 0 m");
   std::vector<std::shared_ptr<const GraspMethod>> methods;
   bool files = false;
   for (const auto& m : a.methods) {
@@ -266,7 +282,7 @@ int cmdBench(const Args& a) {
       try {
         methods.push_back(std::make_shared<HafMethod>(
             a.get("model", std::string(HAF_SOURCE_DIR) + "/data/model"), m,
-            m == "haf-full" ? "full" : "top", judge.gripper().max_opening));
+            m == "haf-full" ? "full" : "top", judge.gripper().max_opening, centering));
       } catch (const std::exception& e) {
         throw SimError(SimErrorCode::kDetector,
                        std::string("cannot load the HAF model: ") + e.what());

@@ -1,0 +1,166 @@
+#include "haf_grasp/core/grasp_centering.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+using namespace haf_grasp;
+
+namespace {
+
+struct Block {
+  float x0, x1, z;  // |y| < 1.5 cm, x in [x0, x1), top at z
+};
+
+// A table (z = 0) sampled every 2.5 mm over [-0.15, 0.15]^2 (never on a 5 mm bin edge), with
+// blocks standing on it: only their tops are seen, as by a camera above.
+std::vector<Eigen::Vector3f> blocksOnTable(const std::vector<Block>& blocks) {
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = -60; i < 60; ++i)
+    for (int j = -60; j < 60; ++j) {
+      const float x = 0.00125f + 0.0025f * i, y = 0.00125f + 0.0025f * j;
+      float z = 0.0f;
+      for (const Block& b : blocks)
+        if (x >= b.x0 && x < b.x1 && std::abs(y) < 0.015f) z = b.z;
+      pts.emplace_back(x, y, z);
+    }
+  return pts;
+}
+
+// A vertical grasp at (x, 0) on top of height z, closing along table x, 8 cm open.
+Grasp graspAt(double x, double z, double opening = 0.08) {
+  Grasp g;
+  g.center = Vec3(x, 0.0, z);
+  g.approach = Vec3(0, 0, -1);
+  g.closing = Vec3(1, 0, 0);
+  g.opening_width = opening;
+  g.finger_points = {g.center - Vec3(0.5 * opening, 0, 0), g.center + Vec3(0.5 * opening, 0, 0)};
+  return g;
+}
+
+CenteringResult centre(const std::vector<Block>& blocks, Grasp& g,
+                       CenteringParameters p = CenteringParameters()) {
+  return centerGrasp(blocksOnTable(blocks), g, p);
+}
+
+}  // namespace
+
+// A 4 cm block (x in [-2, 2) cm, 5 cm high) under an 8 cm opening: a grasp 1 cm right of its
+// middle moves 1 cm left, with its fingers; the height stays. (The block's ends fall on bin
+// edges here; elsewhere each end is found to within one 5 mm bin.)
+TEST(GraspCentering, MovesTheGraspToTheMiddleOfTheObject) {
+  const Block block{-0.02f, 0.02f, 0.05f};
+  Grasp g = graspAt(0.01, 0.05);
+  const CenteringResult r = centre({block}, g);
+  EXPECT_EQ(r.outcome, CenteringOutcome::kShifted);
+  EXPECT_NEAR(r.shift, -0.01, 1e-9);
+  EXPECT_NEAR(g.center.x(), 0.0, 1e-9);
+  EXPECT_DOUBLE_EQ(g.center.y(), 0.0);
+  EXPECT_DOUBLE_EQ(g.center.z(), 0.05);
+  EXPECT_NEAR(g.finger_points[0].x(), -0.04, 1e-9);
+  EXPECT_NEAR(g.finger_points[1].x(), 0.04, 1e-9);
+  // From the other side, and along a closing axis pointing the other way.
+  Grasp h = graspAt(-0.005, 0.05);
+  h.closing = Vec3(-1, 0, 0);
+  EXPECT_EQ(centre({block}, h).outcome, CenteringOutcome::kShifted);
+  EXPECT_NEAR(h.center.x(), 0.0, 1e-9);
+  // Centred already (within half a bin).
+  Grasp c = graspAt(0.002, 0.05);
+  EXPECT_EQ(centre({block}, c).outcome, CenteringOutcome::kCentred);
+  EXPECT_DOUBLE_EQ(c.center.x(), 0.002);
+  // 1.2 cm off: the block's ends fall inside bins, each end is rounded out to its bin.
+  Grasp q = graspAt(0.012, 0.05);
+  centre({block}, q);
+  EXPECT_NEAR(q.center.x(), -0.0005, 1e-9);  // run [-3.5, 1.0] cm around 1.2 cm: 1.25 cm back
+}
+
+// The run's ends are 5 mm bins: a block from -2 to 3 cm is centred at 0.5 cm. The object is
+// what lies within `drop` below the grasp's height: with 2 cm, a 1.5 cm lower step beside the
+// block belongs to it and a 3 cm one does not; with the default 5 mm, neither does.
+TEST(GraspCentering, TheObjectIsTheRunOfRaisedBinsThroughTheCentre) {
+  Grasp g = graspAt(0.02, 0.05);
+  EXPECT_EQ(centre({Block{-0.02f, 0.03f, 0.05f}}, g).outcome, CenteringOutcome::kShifted);
+  EXPECT_NEAR(g.center.x(), 0.005, 1e-9);
+  CenteringParameters deep;
+  deep.drop = 0.02;
+  const Block block{-0.02f, 0.02f, 0.05f};
+  Grasp step = graspAt(0.01, 0.05);
+  centre({block, Block{0.02f, 0.03f, 0.035f}}, step, deep);
+  EXPECT_NEAR(step.center.x(), 0.005, 1e-9);
+  Grasp low = graspAt(0.01, 0.05);
+  centre({block, Block{0.02f, 0.03f, 0.02f}}, low, deep);
+  EXPECT_NEAR(low.center.x(), 0.0, 1e-9);
+  Grasp top_face = graspAt(0.01, 0.05);
+  centre({block, Block{0.02f, 0.03f, 0.04f}}, top_face);  // 1 cm lower: not within 5 mm
+  EXPECT_NEAR(top_face.center.x(), 0.0, 1e-9);
+  Grasp near_top = graspAt(0.01, 0.05);
+  centre({block, Block{0.02f, 0.03f, 0.047f}}, near_top);  // 3 mm lower: part of the top
+  EXPECT_NEAR(near_top.center.x(), 0.005, 1e-9);
+  // A 5 mm gap (one bin) is bridged: two 2 cm blocks 5 mm apart are one 4.5 cm object.
+  Grasp gap = graspAt(0.01, 0.05);
+  centre({Block{-0.025f, -0.005f, 0.05f}, Block{0.0f, 0.02f, 0.05f}}, gap);
+  EXPECT_NEAR(gap.center.x(), -0.0025, 1e-9);
+}
+
+// The shift is clamped to max_shift; nothing moves when it is 0.
+TEST(GraspCentering, ShiftIsBoundedAndCanBeSwitchedOff) {
+  Grasp g = graspAt(0.02, 0.05);  // on the right end of a 6 cm block: 3 cm off
+  const CenteringResult r = centre({Block{-0.04f, 0.02f, 0.05f}}, g);
+  EXPECT_EQ(r.outcome, CenteringOutcome::kShifted);
+  EXPECT_NEAR(g.center.x(), 0.0, 1e-9);  // 2 cm (max_shift) left
+  CenteringParameters off;
+  off.max_shift = 0.0;
+  Grasp o = graspAt(0.012, 0.05);
+  EXPECT_EQ(centre({Block{-0.02f, 0.02f, 0.05f}}, o, off).outcome, CenteringOutcome::kOff);
+  EXPECT_DOUBLE_EQ(o.center.x(), 0.012);
+}
+
+// Left where they are: a grasp on the table (the table has no end), an object wider than the
+// opening, one that fits without the clearance, a point-less centre, and a neighbour under
+// a shifted finger.
+TEST(GraspCentering, LeavesGraspsItCannotCentre) {
+  const Block block{-0.02f, 0.02f, 0.05f};
+  Grasp table = graspAt(0.09, 0.0);
+  EXPECT_EQ(centre({block}, table).outcome, CenteringOutcome::kTooWide);
+  Grasp wide = graspAt(0.01, 0.05);
+  EXPECT_EQ(centre({Block{-0.05f, 0.05f, 0.05f}}, wide).outcome, CenteringOutcome::kTooWide);
+  Grasp tight = graspAt(0.01, 0.05);  // 8 cm in an 8 cm opening
+  EXPECT_EQ(centre({Block{-0.04f, 0.04f, 0.05f}}, tight).outcome, CenteringOutcome::kTooWide);
+  Grasp narrow = graspAt(0.01, 0.05, 0.04);  // the 4 cm block in a 4 cm opening
+  EXPECT_EQ(centre({block}, narrow).outcome, CenteringOutcome::kTooWide);
+  Grasp air = graspAt(0.01, 0.06);  // 1 cm above everything: no point within `drop`
+  EXPECT_EQ(centre({block}, air).outcome, CenteringOutcome::kNoObject);
+  EXPECT_DOUBLE_EQ(air.center.x(), 0.01);
+  // A neighbour from 4.5 to 6 cm: the shifted right finger (inner face 4 cm, outer 5 cm)
+  // would land on it. From 5.5 cm it is clear.
+  Grasp blocked = graspAt(0.01, 0.05);
+  EXPECT_EQ(centre({block, Block{0.045f, 0.06f, 0.05f}}, blocked).outcome,
+            CenteringOutcome::kFingerBlocked);
+  EXPECT_DOUBLE_EQ(blocked.center.x(), 0.01);
+  Grasp clear = graspAt(0.01, 0.05);
+  EXPECT_EQ(centre({block, Block{0.055f, 0.07f, 0.05f}}, clear).outcome,
+            CenteringOutcome::kShifted);
+  EXPECT_NEAR(clear.center.x(), 0.0, 1e-9);
+}
+
+// Only the band of the fingers' width counts: a block beside the closing line (y from 2 to
+// 4 cm) is not in the way.
+TEST(GraspCentering, OnlyPointsBetweenTheFingersCount) {
+  std::vector<Eigen::Vector3f> pts = blocksOnTable({Block{-0.02f, 0.02f, 0.05f}});
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 8; ++j)
+      pts.emplace_back(0.03f + 0.00125f * i, 0.02125f + 0.0025f * j, 0.06f);
+  Grasp g = graspAt(0.01, 0.05);
+  EXPECT_EQ(centerGrasp(pts, g, CenteringParameters()).outcome, CenteringOutcome::kShifted);
+  EXPECT_NEAR(g.center.x(), 0.0, 1e-9);
+}
+
+// A tilted grasp works in its own frame: the same block, approached 30 deg from vertical about
+// the closing axis, closing along x; the height band is measured along the approach.
+TEST(GraspCentering, TiltedGraspsUseTheirOwnFrame) {
+  Grasp g = graspAt(0.01, 0.05);
+  const double t = 30.0 * 3.14159265358979 / 180.0;
+  g.approach = Vec3(0.0, std::sin(t), -std::cos(t));
+  EXPECT_EQ(centre({Block{-0.02f, 0.02f, 0.05f}}, g).outcome, CenteringOutcome::kShifted);
+  EXPECT_NEAR(g.center.x(), 0.0, 1e-9);
+}
