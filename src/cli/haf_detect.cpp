@@ -37,7 +37,7 @@ const char* kUsageText =
     "                  [--search-size SX SY] [--profile top|full] [--png FILE] [--model DIR]\n"
     "                  [--max-time S] [--threshold Q] [--threads N] [--min-height M] "
     "[--flat-height M] "
-    "[--no-prefilter]";
+    "[--center-shift M] [--center-drop M] [--no-prefilter]";
 
 using cli::number;
 
@@ -50,6 +50,7 @@ int run(const std::vector<std::string>& args) {
   int top_k = p.top_k, threads = 0;
   double max_time = p.max_time, threshold = 0.0, min_height = p.min_center_height;
   double flat_height = p.flat_object_height;
+  CenteringParameters centering = p.centering;
   bool use_prefilter = true;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -93,6 +94,12 @@ int run(const std::vector<std::string>& args) {
       min_height = number(a, value());
     } else if (a == "--flat-height") {
       flat_height = number(a, value());
+    } else if (a == "--center-shift") {
+      centering.max_shift = number(a, value());
+      if (!(centering.max_shift >= 0.0)) throw UsageError("--center-shift must be >= 0 m");
+    } else if (a == "--center-drop") {
+      centering.drop = number(a, value());
+      if (!(centering.drop > 0.0)) throw UsageError("--center-drop must be > 0 m");
     } else if (a == "--no-prefilter") {
       use_prefilter = false;
     } else if (!a.empty() && a[0] == '-') {
@@ -120,6 +127,7 @@ int run(const std::vector<std::string>& args) {
   p.threads = threads;
   p.min_center_height = min_height;
   p.flat_object_height = flat_height;
+  p.centering = centering;
   p.use_prefilter = use_prefilter;
   if (!pose_path.empty()) {
     p.table_from_input_set = true;

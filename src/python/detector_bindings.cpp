@@ -44,7 +44,8 @@ const ScalarFields<DetectorParameters>& detectorFields() {
 std::vector<std::string> detectorParameterNames() {
   std::vector<std::string> n = detectorFields().names();
   for (const char* k : {"rolls", "tilts", "width_fractions", "search_center", "search_size",
-                        "max_time", "quality_threshold", "table_from_input"})
+                        "max_time", "quality_threshold", "table_from_input", "center_max_shift",
+                        "center_drop"})
     n.emplace_back(k);
   return n;
 }
@@ -75,6 +76,10 @@ bool setSpecial(DetectorParameters& p, const std::string& key, const py::handle&
     p.max_time = v.is_none() ? std::numeric_limits<double>::infinity() : py::cast<double>(v);
   } else if (key == "quality_threshold") {
     p.quality_threshold = v.is_none() ? 0.0 : py::cast<double>(v);
+  } else if (key == "center_max_shift") {  // DetectorParameters::centering (nested)
+    p.centering.max_shift = py::cast<double>(v);
+  } else if (key == "center_drop") {
+    p.centering.drop = py::cast<double>(v);
   } else if (key == "table_from_input") {
     p.table_from_input_set = !v.is_none();
     p.table_from_input =
@@ -107,6 +112,8 @@ py::dict detectorParameterDict(const DetectorParameters& p) {
   d["search_size"] = p.search_size.isZero() ? py::none() : py::cast(p.search_size);
   d["max_time"] = std::isfinite(p.max_time) ? py::cast(p.max_time) : py::none();
   d["quality_threshold"] = p.quality_threshold > 0 ? py::cast(p.quality_threshold) : py::none();
+  d["center_max_shift"] = p.centering.max_shift;
+  d["center_drop"] = p.centering.drop;
   d["table_from_input"] =
       p.table_from_input_set ? py::cast(Eigen::Matrix4d(p.table_from_input.matrix())) : py::none();
   return d;

@@ -46,6 +46,8 @@ GraspServerConfig toConfig(const ServerParameters& p) {
   c.max_auto_search_size = p.max_auto_search_size;
   c.min_center_height = p.min_center_height;
   c.flat_object_height = p.flat_object_height;
+  c.center_max_shift = p.center_max_shift;
+  c.center_drop = p.center_drop;
   c.max_opening_width = p.max_opening_width;
   c.threads = p.threads;
   c.model_dir = p.model_dir;
@@ -71,6 +73,8 @@ ServerParameters fromConfig(const GraspServerConfig& c, ServerParameters p) {
   p.max_auto_search_size = c.max_auto_search_size;
   p.min_center_height = c.min_center_height;
   p.flat_object_height = c.flat_object_height;
+  p.center_max_shift = c.center_max_shift;
+  p.center_drop = c.center_drop;
   p.max_opening_width = c.max_opening_width;
   p.threads = c.threads;
   p.model_dir = c.model_dir;
@@ -127,6 +131,8 @@ DetectorParameters detectorParameters(const CalcGraspsGoal& goal, const ServerPa
   p.max_auto_search_size = sp.max_auto_search_size;
   p.min_center_height = sp.min_center_height;
   p.flat_object_height = sp.flat_object_height;
+  p.centering.max_shift = sp.center_max_shift;
+  p.centering.drop = sp.center_drop;
   p.max_opening_width = sp.max_opening_width;
   p.threads = sp.threads;
   try {

@@ -45,6 +45,8 @@ void ServerParameters::validate() const {
   inRange("min_center_height", min_center_height, lo.min_center_height, hi.min_center_height, " m");
   inRange("flat_object_height", flat_object_height, lo.flat_object_height, hi.flat_object_height,
           " m");
+  inRange("center_max_shift", center_max_shift, lo.center_max_shift, hi.center_max_shift, " m");
+  inRange("center_drop", center_drop, lo.center_drop, hi.center_drop, " m");
   inRange("max_opening_width", max_opening_width, lo.max_opening_width, hi.max_opening_width, " m");
   inRange("threads", threads, lo.threads, hi.threads);
   inRange("marker_grippers", markers.grippers, lo.marker_grippers, hi.marker_grippers);
@@ -68,6 +70,8 @@ ServerParameters ServerParameters::read(const ros::NodeHandle& pnh, ParamReader*
   r.get("max_auto_search_size", p.max_auto_search_size);
   r.get("min_center_height", p.min_center_height);
   r.get("flat_object_height", p.flat_object_height);
+  r.get("center_max_shift", p.center_max_shift);
+  r.get("center_drop", p.center_drop);
   r.get("max_opening_width", p.max_opening_width);
   r.get("threads", p.threads);
   r.get("use_prefilter", p.use_prefilter);

@@ -137,6 +137,21 @@ def test_float64_points_and_per_call_parameters_match_the_cli_options():
     assert detector("top").parameters["search_center"] is None
 
 
+def test_grasp_centring_parameters_match_the_cli_options():
+    path = shared_cloud("table1_kinect.pcd")
+    assert detector("top").parameters["center_max_shift"] == pytest.approx(0.02)
+    assert detector("top").parameters["center_drop"] == pytest.approx(0.005)
+    off = haf_detect(path, "--top", "5", "--center-shift", "0")
+    assert_same_grasps(off, detector("top").detect(read_pcd(path), top_k=5, center_max_shift=0.0))
+    deep = haf_detect(path, "--top", "5", "--center-drop", "0.02")
+    assert_same_grasps(deep, detector("top").detect(read_pcd(path), top_k=5, center_drop=0.02))
+    # centring moves some of the five grasps on this cloud, and none by more than 2 cm
+    on = haf_detect(path, "--top", "5")
+    moved = [np.linalg.norm(np.subtract(a["center"], b["center"]))
+             for a, b in zip(on["grasps"], off["grasps"])]
+    assert max(moved) > 0.001 and max(moved) <= 0.02 + 1e-6
+
+
 def test_grasp_round_trips_through_the_json_dict():
     expected = haf_detect(shared_cloud("pcd1.pcd"), "--top", "1")["grasps"][0]
     g = haf_grasp.Grasp.from_dict(expected)
