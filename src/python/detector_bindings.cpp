@@ -43,9 +43,9 @@ const ScalarFields<DetectorParameters>& detectorFields() {
 
 std::vector<std::string> detectorParameterNames() {
   std::vector<std::string> n = detectorFields().names();
-  for (const char* k : {"rolls", "tilts", "width_fractions", "search_center", "search_size",
-                        "max_time", "quality_threshold", "table_from_input", "center_max_shift",
-                        "center_drop"})
+  for (const char* k :
+       {"rolls", "tilts", "width_fractions", "search_center", "search_size", "max_time",
+        "quality_threshold", "table_from_input", "center_max_shift", "center_drop"})
     n.emplace_back(k);
   return n;
 }
