@@ -274,9 +274,25 @@ TEST(SimBench, GsrDrAndFailureCountsInResultsJson) {
                   n.rfind("sphere_", 0) == 0)
           << n;
     }
+    std::set<int> on_table{0, 1, 2};
     for (const auto& g : round["grasps"]) {
       for (const auto& id : g["held_ids"])
         EXPECT_LT(id.get<std::size_t>(), round["objects"].size());  // names every held object
+      // The poses of the objects on the table when the attempt began: every one not yet
+      // lifted (a pile object may also have fallen off the table), each a unit quaternion.
+      std::set<int> posed;
+      for (const auto& o : g["objects"]) {
+        posed.insert(o["id"].get<int>());
+        ASSERT_EQ(o["position"].size(), 3u);
+        double q2 = 0.0;
+        for (const auto& q : o["orientation_wxyz"]) q2 += q.get<double>() * q.get<double>();
+        EXPECT_NEAR(q2, 1.0, 1e-9);
+      }
+      for (int id : posed) EXPECT_TRUE(on_table.count(id)) << id;
+      for (const auto& id : g["held_ids"]) {
+        EXPECT_TRUE(posed.count(id.get<int>())) << "lifted object " << id << " had no pose";
+        on_table.erase(id.get<int>());
+      }
       ++attempts;
       const std::string res = g["result"];
       successes += res == "success";
@@ -400,6 +416,50 @@ TEST(SimBench, FullProfileOpeningsAreFractionsOfTheJudgedGripper) {
           << w;
     }
   EXPECT_GT(grasps, 0);
+}
+
+// --held-out-every 4 keeps every 4th mesh by name (d, h of a..h), --training-objects 4 the
+// others; the two exclude each other.
+TEST(SimCli, TrainingObjectsAreTheMeshesHeldOutEveryLeaves) {
+  tempDir("bench_split");
+  const std::string meshes = tempDir("bench_split/meshes");
+  std::string masses = "name\tmass_kg\n";
+  for (const char* n : {"a", "b", "c", "d", "e", "f", "g", "h"}) {
+    writeText(meshes + "/" + n + ".stl", kTetra);
+    masses += std::string(n) + "\t0.05\n";
+  }
+  writeText(meshes + "/masses.tsv", masses);
+  auto names = [&](const std::string& split) {
+    const std::string out = tempDir("bench_split/out");
+    const CliRun r = run("bench --scene pile --objects " + meshes + " --objects-per-scene 8 " +
+                         "--rounds 1 --seed 3 --method highest " + split + " --out " + out);
+    EXPECT_EQ(r.status, 0) << r.output;
+    std::set<std::string> seen;
+    std::ifstream in(out + "/results.json");
+    const nlohmann::json j = nlohmann::json::parse(in);
+    for (const auto& round : j["rounds"])
+      for (const auto& n : round["objects"]) seen.insert(n.get<std::string>());
+    return seen;
+  };
+  // A pile draws its 8 objects from the set (repeats allowed): the names seen are a subset.
+  auto subset = [](const std::set<std::string>& seen, const std::set<std::string>& of) {
+    return !seen.empty() && std::includes(of.begin(), of.end(), seen.begin(), seen.end());
+  };
+  const std::set<std::string> held = names("--held-out-every 4");
+  const std::set<std::string> train = names("--training-objects 4");
+  EXPECT_TRUE(subset(held, {"d", "h"})) << held.size();
+  EXPECT_TRUE(subset(train, {"a", "b", "c", "e", "f", "g"})) << train.size();
+  EXPECT_GE(train.size(), 3u);
+  const CliRun both = run("bench --scene single --objects " + meshes +
+                          " --rounds 1 --method highest --held-out-every 4 --training-objects 4" +
+                          " --out " + tempDir("bench_split/both"));
+  EXPECT_EQ(both.status, 2) << both.output;
+  EXPECT_NE(both.output.find("exclude each other"), std::string::npos) << both.output;
+  const CliRun one =
+      run("bench --scene single --objects " + meshes +
+          " --rounds 1 --method highest --training-objects 1 --out " + tempDir("bench_split/one"));
+  EXPECT_EQ(one.status, 2) << one.output;
+  EXPECT_NE(one.output.find("--training-objects must be >= 2"), std::string::npos) << one.output;
 }
 
 TEST(SimCli, HeldOutEveryKeepsEveryKthMesh) {
