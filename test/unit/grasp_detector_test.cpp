@@ -600,3 +600,34 @@ TEST(ApproachAngles, RestrictToApproachSetsTheHypotheses) {
   EXPECT_NEAR(kPi / 4, p.tilts[0], 1e-12);
   EXPECT_THROW(p.restrictToApproach(Vec3(0, 0, 1)), std::invalid_argument);
 }
+
+// Bad centring parameters are refused by name; 0 (off) and the defaults are accepted.
+TEST(GraspDetector, BadCenteringParametersAreNamed) {
+  auto message = [](const CenteringParameters& c) {
+    DetectorParameters p;
+    p.centering = c;
+    try {
+      p.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  CenteringParameters c;
+  EXPECT_EQ("accepted", message(c));
+  c.max_shift = 0.0;
+  EXPECT_EQ("accepted", message(c));
+  c.max_shift = -0.01;
+  EXPECT_EQ("centering.max_shift must be >= 0 m", message(c));
+  c.max_shift = NAN;
+  EXPECT_EQ("centering.max_shift must be >= 0 m", message(c));
+  c = CenteringParameters();
+  c.drop = 0.0;
+  EXPECT_EQ("centering.drop, finger_width and resolution must be > 0 m", message(c));
+  c = CenteringParameters();
+  c.resolution = INFINITY;
+  EXPECT_EQ("centering.drop, finger_width and resolution must be > 0 m", message(c));
+  c = CenteringParameters();
+  c.clearance = -0.001;
+  EXPECT_EQ("centering.finger_thickness and clearance must be >= 0 m", message(c));
+}

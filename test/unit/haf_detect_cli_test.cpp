@@ -139,6 +139,9 @@ TEST(HafDetectCli, BadInputGivesOneLineAndDistinctExitCode) {
       {box + " --profile sideways", 2},
       {box + " --max-time 0", 2},
       {box + " --search-size -1 2", 2},
+      {box + " --center-shift -0.01", 2},
+      {box + " --center-drop 0", 2},
+      {box + " --center-shift x", 2},
       {box + " --bogus", 2},
       {"", 2},
   };
