@@ -32,6 +32,23 @@ struct ClosingBins {
   int bin(double u) const { return static_cast<int>(std::floor((u - lo) / res)); }
   bool at(int j) const { return j >= 0 && j < static_cast<int>(occupied.size()) && occupied[j]; }
   double edge(int j) const { return lo + j * res; }  ///< lower edge of bin j
+  /// Last bin of the run from @p j in direction @p step (+-1), bridging gaps of one bin.
+  int runEnd(int j, int step) const {
+    for (;;) {
+      if (at(j + step))
+        j += step;
+      else if (at(j + 2 * step))
+        j += 2 * step;
+      else
+        return j;
+    }
+  }
+  /// Whether any bin in [from, to] is occupied.
+  bool anyIn(int from, int to) const {
+    for (int j = from; j <= to; ++j)
+      if (at(j)) return true;
+    return false;
+  }
 };
 
 /// The raised points within the band around the closing line, binned along it.
@@ -76,23 +93,7 @@ CenteringResult centerGrasp(const std::vector<Eigen::Vector3f>& points, Grasp& g
     r.outcome = CenteringOutcome::kNoObject;
     return r;
   }
-  int left = seed, right = seed;
-  for (;;) {
-    if (b.at(left - 1))
-      left -= 1;
-    else if (b.at(left - 2))
-      left -= 2;
-    else
-      break;
-  }
-  for (;;) {
-    if (b.at(right + 1))
-      right += 1;
-    else if (b.at(right + 2))
-      right += 2;
-    else
-      break;
-  }
+  const int left = b.runEnd(seed, -1), right = b.runEnd(seed, +1);
   const double u_lo = b.edge(left), u_hi = b.edge(right + 1);
   if (u_lo < -reach || u_hi > reach || u_hi - u_lo > grasp.opening_width - 2.0 * p.clearance) {
     r.outcome = CenteringOutcome::kTooWide;
@@ -104,16 +105,11 @@ CenteringResult centerGrasp(const std::vector<Eigen::Vector3f>& points, Grasp& g
     return r;
   }
   // Each shifted finger's zone, from its inner to its outer face, outside the run.
-  for (int j = b.bin(shift - half_open - p.finger_thickness); j < left; ++j)
-    if (b.at(j)) {
-      r.outcome = CenteringOutcome::kFingerBlocked;
-      return r;
-    }
-  for (int j = right + 1; j <= b.bin(shift + half_open + p.finger_thickness); ++j)
-    if (b.at(j)) {
-      r.outcome = CenteringOutcome::kFingerBlocked;
-      return r;
-    }
+  if (b.anyIn(b.bin(shift - half_open - p.finger_thickness), left - 1) ||
+      b.anyIn(right + 1, b.bin(shift + half_open + p.finger_thickness))) {
+    r.outcome = CenteringOutcome::kFingerBlocked;
+    return r;
+  }
   const Eigen::Vector3d x = grasp.closing.normalized();
   grasp.center += shift * x;
   grasp.finger_points = {grasp.center - half_open * x, grasp.center + half_open * x};
