@@ -37,7 +37,7 @@ const char* kUsageText =
     "                  [--search-size SX SY] [--profile top|full] [--png FILE] [--model DIR]\n"
     "                  [--max-time S] [--threshold Q] [--threads N] [--min-height M] "
     "[--flat-height M] "
-    "[--center-shift M] [--center-drop M] [--no-prefilter]";
+    "[--center-shift M] [--center-drop M] [--min-reach M] [--no-prefilter]";
 
 using cli::number;
 
@@ -100,6 +100,9 @@ int run(const std::vector<std::string>& args) {
     } else if (a == "--center-drop") {
       centering.drop = number(a, value());
       if (!(centering.drop > 0.0)) throw UsageError("--center-drop must be > 0 m");
+    } else if (a == "--min-reach") {
+      centering.min_reach = number(a, value());
+      if (!(centering.min_reach >= 0.0)) throw UsageError("--min-reach must be >= 0 m");
     } else if (a == "--no-prefilter") {
       use_prefilter = false;
     } else if (!a.empty() && a[0] == '-') {
@@ -148,7 +151,11 @@ int run(const std::vector<std::string>& args) {
   if (!png_path.empty()) writeGraspPicture(png_path, *detector, cloud, result);
   std::cout << toJson(result).dump(1) << "\n";
   if (result.grasps.empty()) {
-    std::cerr << "haf_detect: no grasp found (" << toString(result.status) << ")\n";
+    std::cerr << "haf_detect: no grasp found (" << toString(result.status);
+    if (result.grasps_unreachable > 0)
+      std::cerr << "; " << result.grasps_unreachable
+                << " left out: the fingers cannot reach down, --min-reach";
+    std::cerr << ")\n";
     return kNoGrasp;
   }
   return kOk;

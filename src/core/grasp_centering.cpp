@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace haf_grasp {
 
@@ -23,14 +24,38 @@ const char* toString(CenteringOutcome o) {
   return "unknown";
 }
 
+const char* toString(FingerOutcome o) {
+  switch (o) {
+    case FingerOutcome::kClear:
+      return "clear";
+    case FingerOutcome::kOff:
+      return "off";
+    case FingerOutcome::kBlocked:
+      return "blocked";
+  }
+  return "unknown";
+}
+
 namespace {
 
 /// Occupancy of bins along the closing axis: bin j covers u in [lo + j res, lo + (j+1) res).
 struct ClosingBins {
   double lo = 0.0, res = 0.005;
-  std::vector<unsigned char> occupied;
+  std::vector<float> rise;  ///< [m] highest point above the centre (-inf: none)
+  float level = 0.005f;     ///< [m] a bin is occupied if it has a point at most this far below
   int bin(double u) const { return static_cast<int>(std::floor((u - lo) / res)); }
-  bool at(int j) const { return j >= 0 && j < static_cast<int>(occupied.size()) && occupied[j]; }
+  bool at(int j) const {
+    return j >= 0 && j < static_cast<int>(rise.size()) &&
+           rise[static_cast<std::size_t>(j)] >= -level;
+  }
+  /// The occupied bin nearest the centre, at most 1 cm from it; -1 if none.
+  int seed() const {
+    const int c0 = bin(0.0);
+    for (int k = 0; k * res < 0.01; ++k)
+      for (int j : {c0 - k - 1, c0 + k})
+        if (at(j)) return j;
+    return -1;
+  }
   double edge(int j) const { return lo + j * res; }  ///< lower edge of bin j
   /// Last bin of the run from @p j in direction @p step (+-1), bridging gaps of one bin.
   int runEnd(int j, int step) const {
@@ -49,6 +74,13 @@ struct ClosingBins {
       if (at(j)) return true;
     return false;
   }
+  /// The highest rise in bins [from, to] (-inf if none has a point).
+  float maxRise(int from, int to) const {
+    float m = -std::numeric_limits<float>::infinity();
+    for (int j = std::max(from, 0); j <= to && j < static_cast<int>(rise.size()); ++j)
+      m = std::max(m, rise[static_cast<std::size_t>(j)]);
+    return m;
+  }
 };
 
 /// The raised points within the band around the closing line, binned along it.
@@ -60,16 +92,19 @@ ClosingBins binBand(const std::vector<Eigen::Vector3f>& points, const Grasp& g, 
   b.res = p.resolution;
   const int half = static_cast<int>(std::ceil(range / b.res));
   b.lo = -half * b.res;
-  b.occupied.assign(static_cast<std::size_t>(2 * half), 0);
+  b.level = static_cast<float>(p.drop);
+  b.rise.assign(static_cast<std::size_t>(2 * half), -std::numeric_limits<float>::infinity());
   const Eigen::Vector3f xf = x.cast<float>(), yf = y.cast<float>(), af = a.cast<float>();
   const Eigen::Vector3f c = g.center.cast<float>();
-  const float band = static_cast<float>(0.5 * p.finger_width), drop = static_cast<float>(p.drop);
+  const float band = static_cast<float>(0.5 * p.finger_width);
   const float reach = static_cast<float>(half * b.res);
   for (const Eigen::Vector3f& pt : points) {
     const Eigen::Vector3f d = pt - c;
     const float u = d.dot(xf);
-    if (std::abs(u) >= reach || std::abs(d.dot(yf)) > band || -d.dot(af) < -drop) continue;
-    b.occupied[static_cast<std::size_t>(b.bin(u))] = 1;
+    if (std::abs(u) >= reach || std::abs(d.dot(yf)) > band) continue;
+    const float rise = -d.dot(af);
+    const auto j = static_cast<std::size_t>(b.bin(u));
+    b.rise[j] = std::max(b.rise[j], rise);
   }
   return b;
 }
@@ -83,12 +118,8 @@ CenteringResult centerGrasp(const std::vector<Eigen::Vector3f>& points, Grasp& g
   const double half_open = 0.5 * grasp.opening_width;
   const double reach = half_open + p.max_shift;
   const ClosingBins b = binBand(points, grasp, reach + p.finger_thickness + p.resolution, p);
-  // The run through the centre: it starts at an occupied bin at most 1 cm from it.
-  const int c0 = b.bin(0.0);
-  int seed = -1;
-  for (int k = 0; k * b.res < 0.01 && seed < 0; ++k)
-    for (int j : {c0 - k - 1, c0 + k})
-      if (seed < 0 && b.at(j)) seed = j;
+  // The run through the centre.
+  const int seed = b.seed();
   if (seed < 0) {
     r.outcome = CenteringOutcome::kNoObject;
     return r;
@@ -115,6 +146,25 @@ CenteringResult centerGrasp(const std::vector<Eigen::Vector3f>& points, Grasp& g
   grasp.finger_points = {grasp.center - half_open * x, grasp.center + half_open * x};
   r.outcome = CenteringOutcome::kShifted;
   r.shift = shift;
+  return r;
+}
+
+FingerCheck checkFingers(const std::vector<Eigen::Vector3f>& points, const Grasp& grasp,
+                         double height, const CenteringParameters& p) {
+  FingerCheck r;
+  if (!(p.min_reach > 0.0)) return r;
+  const double half_open = 0.5 * grasp.opening_width, t = p.finger_thickness, eps = 1e-9;
+  r.required = std::max(0.0, std::min(p.min_reach, height - p.table_margin));
+  const ClosingBins b = binBand(points, grasp, half_open + t + p.resolution, p);
+  // The zones [-h - t, -h) and [h, h + t).
+  const float hi = std::max(b.maxRise(b.bin(-half_open - t), b.bin(-half_open - eps)),
+                            b.maxRise(b.bin(half_open), b.bin(half_open + t - eps)));
+  r.reach = -static_cast<double>(hi);
+  if (r.reach < r.required) {
+    r.outcome = FingerOutcome::kBlocked;
+    return r;
+  }
+  r.outcome = FingerOutcome::kClear;
   return r;
 }
 

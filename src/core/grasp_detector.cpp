@@ -290,6 +290,8 @@ void DetectorParameters::validate() const {
   for (double v : {cp.finger_thickness, cp.clearance})
     if (!(v >= 0.0 && std::isfinite(v)))
       bad("centering.finger_thickness and clearance must be >= 0 m");
+  for (double v : {cp.min_reach, cp.table_margin})
+    if (!(v >= 0.0 && std::isfinite(v))) bad("centering.min_reach and table_margin must be >= 0 m");
   if (threads < 0) bad("threads must be >= 0");
   if (table_from_input_set) {
     const Eigen::Matrix3d r = table_from_input.linear();
@@ -621,11 +623,18 @@ DetectionResult GraspDetector::detect(const pcl::PointCloud<pcl::PointXYZ>& clou
     return a.pick < b.pick;
   });
   const Eigen::Isometry3d input_from_table = prep.table_from_input.inverse();
-  for (std::size_t k = 0; k < all.size() && k < static_cast<std::size_t>(params_.top_k); ++k) {
+  const CenteringParameters& cp = params_.centering;
+  for (std::size_t k = 0;
+       k < all.size() && result.grasps.size() < static_cast<std::size_t>(params_.top_k); ++k) {
     Grasp centred = *all[k].g;
-    centerGrasp(prep.points, centred, params_.centering);
+    centerGrasp(prep.points, centred, cp);
+    if (checkFingers(prep.points, centred, centred.center.z(), cp).outcome ==
+        FingerOutcome::kBlocked) {
+      ++result.grasps_unreachable;
+      continue;
+    }
     const Grasp g = transformed(centred, input_from_table);
-    if (k == 0) result.best_hypothesis = hyps[all[k].hyp];
+    if (result.grasps.empty()) result.best_hypothesis = hyps[all[k].hyp];
     result.grasps.push_back(g);
   }
   const bool incomplete = result.hypotheses_done < result.hypotheses_total;

@@ -251,6 +251,7 @@ nlohmann::json toJson(const DetectionResult& r) {
   out["status"] = toString(r.status);
   out["hypotheses"] = {{"total", r.hypotheses_total}, {"done", r.hypotheses_done}};
   out["windows_classified"] = r.windows_classified;
+  out["grasps_unreachable"] = r.grasps_unreachable;
   out["search_area"] = {{"center", {r.search_center.x(), r.search_center.y()}},
                         {"size", {r.search_size.x(), r.search_size.y()}},
                         {"frame", "table"}};

@@ -43,9 +43,9 @@ const ScalarFields<DetectorParameters>& detectorFields() {
 
 std::vector<std::string> detectorParameterNames() {
   std::vector<std::string> n = detectorFields().names();
-  for (const char* k :
-       {"rolls", "tilts", "width_fractions", "search_center", "search_size", "max_time",
-        "quality_threshold", "table_from_input", "center_max_shift", "center_drop"})
+  for (const char* k : {"rolls", "tilts", "width_fractions", "search_center", "search_size",
+                        "max_time", "quality_threshold", "table_from_input", "center_max_shift",
+                        "center_drop", "min_finger_reach"})
     n.emplace_back(k);
   return n;
 }
@@ -80,6 +80,8 @@ bool setSpecial(DetectorParameters& p, const std::string& key, const py::handle&
     p.centering.max_shift = py::cast<double>(v);
   } else if (key == "center_drop") {
     p.centering.drop = py::cast<double>(v);
+  } else if (key == "min_finger_reach") {
+    p.centering.min_reach = py::cast<double>(v);
   } else if (key == "table_from_input") {
     p.table_from_input_set = !v.is_none();
     p.table_from_input =
@@ -114,6 +116,7 @@ py::dict detectorParameterDict(const DetectorParameters& p) {
   d["quality_threshold"] = p.quality_threshold > 0 ? py::cast(p.quality_threshold) : py::none();
   d["center_max_shift"] = p.centering.max_shift;
   d["center_drop"] = p.centering.drop;
+  d["min_finger_reach"] = p.centering.min_reach;
   d["table_from_input"] =
       p.table_from_input_set ? py::cast(Eigen::Matrix4d(p.table_from_input.matrix())) : py::none();
   return d;
@@ -250,6 +253,7 @@ void bindResult(py::module_& m) {
       .def_readonly("hypotheses_total", &DetectionResult::hypotheses_total)
       .def_readonly("hypotheses_done", &DetectionResult::hypotheses_done)
       .def_readonly("windows_classified", &DetectionResult::windows_classified)
+      .def_readonly("grasps_unreachable", &DetectionResult::grasps_unreachable)
       .def_readonly("timing_ms", &DetectionResult::timing_ms, "wall 'total', CPU per stage [ms]")
       .def_property_readonly("best_hypothesis",
                              [](const DetectionResult& r) {

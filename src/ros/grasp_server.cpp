@@ -48,6 +48,7 @@ GraspServerConfig toConfig(const ServerParameters& p) {
   c.flat_object_height = p.flat_object_height;
   c.center_max_shift = p.center_max_shift;
   c.center_drop = p.center_drop;
+  c.min_finger_reach = p.min_finger_reach;
   c.max_opening_width = p.max_opening_width;
   c.threads = p.threads;
   c.model_dir = p.model_dir;
@@ -75,6 +76,7 @@ ServerParameters fromConfig(const GraspServerConfig& c, ServerParameters p) {
   p.flat_object_height = c.flat_object_height;
   p.center_max_shift = c.center_max_shift;
   p.center_drop = c.center_drop;
+  p.min_finger_reach = c.min_finger_reach;
   p.max_opening_width = c.max_opening_width;
   p.threads = c.threads;
   p.model_dir = c.model_dir;
@@ -133,6 +135,7 @@ DetectorParameters detectorParameters(const CalcGraspsGoal& goal, const ServerPa
   p.flat_object_height = sp.flat_object_height;
   p.centering.max_shift = sp.center_max_shift;
   p.centering.drop = sp.center_drop;
+  p.centering.min_reach = sp.min_finger_reach;
   p.max_opening_width = sp.max_opening_width;
   p.threads = sp.threads;
   try {
@@ -374,6 +377,9 @@ GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
     s << " (" << r.hypotheses_done << "/" << r.hypotheses_total << " hypotheses, "
       << r.detection_time << " s, frame " << out.header.frame_id;
     if (views > 1) s << ", " << views << " clouds fused: " << out.cloud.size() << " points";
+    if (out.detection.grasps_unreachable > 0)
+      s << ", " << out.detection.grasps_unreachable
+        << " grasps left out: the fingers cannot reach down (min_finger_reach)";
     s << ")";
     r.message = s.str();
   } catch (const Abort& e) {

@@ -152,6 +152,20 @@ def test_grasp_centring_parameters_match_the_cli_options():
     assert max(moved) > 0.001 and max(moved) <= 0.02 + 1e-6
 
 
+def test_finger_reach_parameter_matches_the_cli_option():
+    path = shared_cloud("table1_kinect.pcd")
+    assert detector("top").parameters["min_finger_reach"] == pytest.approx(0.03)
+    off = haf_detect(path, "--top", "10", "--min-reach", "0")
+    result = detector("top").detect(read_pcd(path), top_k=10, min_finger_reach=0.0)
+    assert_same_grasps(off, result)
+    assert result.grasps_unreachable == 0 and off["grasps_unreachable"] == 0
+    # a 10 cm reach leaves out grasps that the default keeps; the two sides count them alike
+    deep = haf_detect(path, "--top", "10", "--min-reach", "0.1")
+    result = detector("top").detect(read_pcd(path), top_k=10, min_finger_reach=0.1)
+    assert_same_grasps(deep, result)
+    assert result.grasps_unreachable == deep["grasps_unreachable"] > 0
+
+
 def test_grasp_round_trips_through_the_json_dict():
     expected = haf_detect(shared_cloud("pcd1.pcd"), "--top", "1")["grasps"][0]
     g = haf_grasp.Grasp.from_dict(expected)

@@ -164,3 +164,74 @@ TEST(GraspCentering, TiltedGraspsUseTheirOwnFrame) {
   EXPECT_EQ(centre({Block{-0.02f, 0.02f, 0.05f}}, g).outcome, CenteringOutcome::kShifted);
   EXPECT_NEAR(g.center.x(), 0.0, 1e-9);
 }
+
+namespace {
+
+FingerCheck fingers(const std::vector<Block>& blocks, const Grasp& g,
+                    CenteringParameters p = CenteringParameters()) {
+  return checkFingers(blocksOnTable(blocks), g, g.center.z(), p);
+}
+
+}  // namespace
+
+// A 4 cm block, 5 cm high, under an 8 cm opening: the fingers' zones (|x| in [4, 5) cm) hold
+// only table, 5 cm below the centre; the default 3 cm is required (the table is nearer than
+// min_reach only for objects under 3.5 cm).
+TEST(FingerReach, FingersBesideAnIsolatedObjectReachTheTable) {
+  const FingerCheck r = fingers({{-0.02f, 0.02f, 0.05f}}, graspAt(0.0, 0.05));
+  EXPECT_EQ(r.outcome, FingerOutcome::kClear);
+  EXPECT_NEAR(r.reach, 0.05, 1e-6);
+  EXPECT_NEAR(r.required, 0.03, 1e-12);
+  // min_reach = 0: not checked.
+  CenteringParameters off;
+  off.min_reach = 0.0;
+  EXPECT_EQ(fingers({{-0.02f, 0.02f, 0.05f}}, graspAt(0.0, 0.05), off).outcome,
+            FingerOutcome::kOff);
+}
+
+// A flat object, 1 cm high: the fingers need only get to table_margin (5 mm) above the table,
+// so 5 mm below the centre; they reach 1 cm (the table).
+TEST(FingerReach, FlatObjectsNeedOnlyTheTable) {
+  const FingerCheck r = fingers({{-0.02f, 0.02f, 0.01f}}, graspAt(0.0, 0.01));
+  EXPECT_EQ(r.outcome, FingerOutcome::kClear);
+  EXPECT_NEAR(r.required, 0.005, 1e-12);
+  EXPECT_NEAR(r.reach, 0.01, 1e-6);
+  // Without the margin the table itself is required: the sampled table is exactly there.
+  CenteringParameters p;
+  p.table_margin = 0.0;
+  EXPECT_NEAR(fingers({{-0.02f, 0.02f, 0.01f}}, graspAt(0.0, 0.01), p).required, 0.01, 1e-12);
+}
+
+// A cap wider than the opening: a 12 cm plate 4 cm high with a 6 cm top 1 cm higher (a coarse
+// ball). The fingers land on the plate 1 cm below the centre: blocked, unless 1 cm is enough.
+TEST(FingerReach, AnObjectWiderThanTheOpeningBlocksTheFingers) {
+  const std::vector<Block> dome{{-0.06f, 0.06f, 0.04f}, {-0.03f, 0.03f, 0.05f}};
+  const FingerCheck r = fingers(dome, graspAt(0.0, 0.05));
+  EXPECT_EQ(r.outcome, FingerOutcome::kBlocked);
+  EXPECT_NEAR(r.reach, 0.01, 1e-6);
+  CenteringParameters shallow;
+  shallow.min_reach = 0.01;
+  EXPECT_EQ(fingers(dome, graspAt(0.0, 0.05), shallow).outcome, FingerOutcome::kClear);
+}
+
+// A neighbour 4 cm high whose edge (x = 4.5 cm) is inside the right finger's zone blocks it
+// (reach 1 cm); one 1.5 cm high does not (reach 3.5 cm); one starting at the finger's outer
+// face (x = 5 cm) is outside the zone, however high.
+TEST(FingerReach, OnlyNeighboursUnderTheFingersCount) {
+  const Block target{-0.02f, 0.02f, 0.05f};
+  const FingerCheck high = fingers({target, {0.045f, 0.08f, 0.04f}}, graspAt(0.0, 0.05));
+  EXPECT_EQ(high.outcome, FingerOutcome::kBlocked);
+  EXPECT_NEAR(high.reach, 0.01, 1e-6);
+  const FingerCheck low = fingers({target, {0.045f, 0.08f, 0.015f}}, graspAt(0.0, 0.05));
+  EXPECT_EQ(low.outcome, FingerOutcome::kClear);
+  EXPECT_NEAR(low.reach, 0.035, 1e-6);
+  EXPECT_EQ(fingers({target, {0.05f, 0.08f, 0.08f}}, graspAt(0.0, 0.05)).outcome,
+            FingerOutcome::kClear);
+  // The same neighbour on the left, mirrored, blocks the left finger.
+  EXPECT_EQ(fingers({target, {-0.08f, -0.045f, 0.04f}}, graspAt(0.0, 0.05)).outcome,
+            FingerOutcome::kBlocked);
+  // A narrower opening (6 cm) moves the zones to |x| in [3, 4) cm: the neighbour at 4.5 cm is
+  // outside them.
+  EXPECT_EQ(fingers({target, {0.045f, 0.08f, 0.04f}}, graspAt(0.0, 0.05, 0.06)).outcome,
+            FingerOutcome::kClear);
+}

@@ -630,4 +630,46 @@ TEST(GraspDetector, BadCenteringParametersAreNamed) {
   c = CenteringParameters();
   c.clearance = -0.001;
   EXPECT_EQ("centering.finger_thickness and clearance must be >= 0 m", message(c));
+  c = CenteringParameters();
+  c.min_reach = 0.0;
+  EXPECT_EQ("accepted", message(c));
+  c.min_reach = -0.01;
+  EXPECT_EQ("centering.min_reach and table_margin must be >= 0 m", message(c));
+  c = CenteringParameters();
+  c.table_margin = NAN;
+  EXPECT_EQ("centering.min_reach and table_margin must be >= 0 m", message(c));
+}
+
+// A ball 14 cm across (centre 7 cm above the table), seen from above: wider than the 10 cm
+// opening. Without the finger-reach check some returned grasps have a finger landing on the
+// ball's cap; with it (the default 3 cm) none has, and those left out are counted.
+TEST(GraspDetector, GraspsWhoseFingersCannotReachDownAreLeftOut) {
+  const double r = 0.07;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  for (double x = -0.2; x <= 0.2; x += 0.003)
+    for (double y = -0.2; y <= 0.2; y += 0.003) {
+      const double q = x * x + y * y;
+      const double z = q < r * r ? r + std::sqrt(r * r - q) : 0.0;
+      cloud.push_back(
+          pcl::PointXYZ(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z)));
+    }
+  cloud.width = static_cast<std::uint32_t>(cloud.size());
+  cloud.height = 1;
+  std::vector<Eigen::Vector3f> points;
+  for (const auto& p : cloud) points.emplace_back(p.x, p.y, p.z);
+  const CenteringParameters checked;
+  auto blocked = [&](const DetectionResult& res) {
+    int n = 0;
+    for (const Grasp& g : res.grasps)
+      n += checkFingers(points, g, g.center.z(), checked).outcome == FingerOutcome::kBlocked;
+    return n;
+  };
+  DetectorParameters p = DetectorParameters::top();
+  p.centering.min_reach = 0.0;
+  const DetectionResult off = detector(p).detect(cloud);
+  EXPECT_EQ(0, off.grasps_unreachable);
+  EXPECT_GT(blocked(off), 0);
+  const DetectionResult on = detector().detect(cloud);
+  EXPECT_GT(on.grasps_unreachable, 0);
+  EXPECT_EQ(0, blocked(on));
 }

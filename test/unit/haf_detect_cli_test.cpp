@@ -142,6 +142,8 @@ TEST(HafDetectCli, BadInputGivesOneLineAndDistinctExitCode) {
       {box + " --center-shift -0.01", 2},
       {box + " --center-drop 0", 2},
       {box + " --center-shift x", 2},
+      {box + " --min-reach -0.01", 2},
+      {box + " --min-reach", 2},
       {box + " --bogus", 2},
       {"", 2},
   };

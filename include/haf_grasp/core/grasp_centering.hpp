@@ -23,6 +23,11 @@ struct CenteringParameters {
   double finger_thickness = 0.01;  ///< [m] the shifted fingers' outer faces must be clear
   double resolution = 0.005;       ///< [m] bins along the closing axis; a gap of one is bridged
   double clearance = 0.002;        ///< [m] the object must fit the opening with this per finger
+  /// [m] a grasp whose open fingers cannot reach this far below its centre, or to the table if
+  /// that is nearer, is not returned (fingerReach()); 0 = off
+  double min_reach = 0.03;
+  /// [m] reaching the table means reaching this close to it (the sensor's noise)
+  double table_margin = 0.005;
 };
 
 enum class CenteringOutcome {
@@ -50,5 +55,27 @@ struct CenteringResult {
 /// follow. Otherwise the grasp is left as it is.
 CenteringResult centerGrasp(const std::vector<Eigen::Vector3f>& points, Grasp& grasp,
                             const CenteringParameters& params);
+
+enum class FingerOutcome {
+  kClear,    ///< the fingers reach down far enough
+  kOff,      ///< min_reach = 0
+  kBlocked,  ///< a finger lands on something before it reaches the required depth
+};
+const char* toString(FingerOutcome o);
+
+struct FingerCheck {
+  FingerOutcome outcome = FingerOutcome::kOff;
+  double required = 0.0;  ///< [m] min(min_reach, height - table_margin), >= 0
+  double reach = 0.0;     ///< [m] how far below the centre the open fingers get (+inf: free)
+};
+
+/// Whether @p grasp's open fingers can go far enough down, @p height [m] being its centre's
+/// height above the table: to min_reach below the centre, or to table_margin above the table
+/// if that is nearer: the fingers' zones (the band of finger_width across the closing line,
+/// from each open finger's inner face to its outer one) must hold no point above that depth.
+/// An object wider than the opening (a ball's cap between the fingers) or a neighbour as high
+/// as the grasped top fails it: the fingers would stop high and pinch the top, which slips.
+FingerCheck checkFingers(const std::vector<Eigen::Vector3f>& points, const Grasp& grasp,
+                         double height, const CenteringParameters& params);
 
 }  // namespace haf_grasp

@@ -132,6 +132,8 @@ struct DetectionResult {
   Eigen::Vector2d search_center{0, 0}, search_size{0, 0};  ///< [m] table frame
   int hypotheses_total = 0, hypotheses_done = 0;
   long windows_classified = 0;
+  /// ranked grasps left out because their fingers could not reach down (centering.min_reach)
+  int grasps_unreachable = 0;
   std::map<std::string, double> timing_ms;  ///< wall "total", summed CPU per stage
   Hypothesis best_hypothesis;
 };

@@ -76,6 +76,7 @@ struct ServerParameters {
                                        ///< window's lowest cell (>= min_center_height: off)
   double center_max_shift = 0.02;      ///< [m] grasp centring along the closing axis (0 = off)
   double center_drop = 0.005;          ///< [m] centring: points this far below are not the object
+  double min_finger_reach = 0.03;      ///< [m] the open fingers must get this far down (0 = off)
   double max_opening_width = 0.10;     ///< [m] fully open gripper (the model's)
   int threads = 0;                     ///< detector threads; 0 = all cores
   bool use_prefilter = true;  ///< classify through the model's prefilter.svm first (if it has one)

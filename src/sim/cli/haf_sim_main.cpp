@@ -38,6 +38,8 @@ const char* kUsage =
     "objects, to tune on)]\n"
     "                 [--center-shift M (haf methods' grasp centring, m, default 0.02; 0 = off)] "
     "[--center-drop M (default 0.005)]\n"
+    "                 [--min-reach M (haf methods: the open fingers must reach this far below "
+    "the grasp centre, m, default 0.03; 0 = off)]\n"
     "                 [--gripper YAML (default config/grippers/generic_8cm.yaml)]\n"
     "                 [--views 1|2 (default 1)] [--camera side|head (default side)] "
     "[--max-failures N (default 2)]\n"
@@ -265,6 +267,8 @@ int cmdBench(const Args& a) {
   CenteringParameters centering;  // the detector's grasp centring, for the haf methods
   centering.max_shift = a.real("center-shift", centering.max_shift);
   centering.drop = a.real("center-drop", centering.drop);
+  centering.min_reach = a.real("min-reach", centering.min_reach);
+  if (!(centering.min_reach >= 0.0)) throw UsageError("--min-reach must be >= 0 m");
   if (!(centering.max_shift >= 0.0)) throw UsageError("--center-shift must be >= 0 m");
   if (!(centering.drop > 0.0)) throw UsageError("--center-drop must be > 0 m");
   std::vector<std::shared_ptr<const GraspMethod>> methods;
