@@ -109,15 +109,12 @@ ClosingBins binBand(const std::vector<Eigen::Vector3f>& points, const Grasp& g, 
   return b;
 }
 
-}  // namespace
-
-CenteringResult centerGrasp(const std::vector<Eigen::Vector3f>& points, Grasp& grasp,
-                            const CenteringParameters& p) {
+/// centerGrasp() on bins of the band around @p grasp's closing line (range >= half the opening
+/// + max_shift + finger_thickness).
+CenteringResult centreOn(const ClosingBins& b, Grasp& grasp, const CenteringParameters& p) {
   CenteringResult r;
-  if (!(p.max_shift > 0.0)) return r;
   const double half_open = 0.5 * grasp.opening_width;
   const double reach = half_open + p.max_shift;
-  const ClosingBins b = binBand(points, grasp, reach + p.finger_thickness + p.resolution, p);
   // The run through the centre.
   const int seed = b.seed();
   if (seed < 0) {
@@ -149,23 +146,49 @@ CenteringResult centerGrasp(const std::vector<Eigen::Vector3f>& points, Grasp& g
   return r;
 }
 
-FingerCheck checkFingers(const std::vector<Eigen::Vector3f>& points, const Grasp& grasp,
-                         double height, const CenteringParameters& p) {
+/// checkFingers() on bins made for the grasp before it moved by @p shift along its closing axis
+/// (range >= |shift| + half the opening + finger_thickness).
+FingerCheck fingersOn(const ClosingBins& b, double shift, const Grasp& grasp, double height,
+                      const CenteringParameters& p) {
   FingerCheck r;
-  if (!(p.min_reach > 0.0)) return r;
   const double half_open = 0.5 * grasp.opening_width, t = p.finger_thickness, eps = 1e-9;
   r.required = std::max(0.0, std::min(p.min_reach, height - p.table_margin));
-  const ClosingBins b = binBand(points, grasp, half_open + t + p.resolution, p);
-  // The zones [-h - t, -h) and [h, h + t).
-  const float hi = std::max(b.maxRise(b.bin(-half_open - t), b.bin(-half_open - eps)),
-                            b.maxRise(b.bin(half_open), b.bin(half_open + t - eps)));
+  // The zones [-h - t, -h) and [h, h + t) around the shifted centre.
+  const double l = shift - half_open, h = shift + half_open;
+  const float hi =
+      std::max(b.maxRise(b.bin(l - t), b.bin(l - eps)), b.maxRise(b.bin(h), b.bin(h + t - eps)));
   r.reach = -static_cast<double>(hi);
-  if (r.reach < r.required) {
-    r.outcome = FingerOutcome::kBlocked;
-    return r;
-  }
-  r.outcome = FingerOutcome::kClear;
+  r.outcome = r.reach < r.required ? FingerOutcome::kBlocked : FingerOutcome::kClear;
   return r;
+}
+
+}  // namespace
+
+CenteringResult centerGrasp(const std::vector<Eigen::Vector3f>& points, Grasp& grasp,
+                            const CenteringParameters& p) {
+  if (!(p.max_shift > 0.0)) return CenteringResult();
+  const double range = 0.5 * grasp.opening_width + p.max_shift + p.finger_thickness;
+  return centreOn(binBand(points, grasp, range + p.resolution, p), grasp, p);
+}
+
+FingerCheck checkFingers(const std::vector<Eigen::Vector3f>& points, const Grasp& grasp,
+                         double height, const CenteringParameters& p) {
+  if (!(p.min_reach > 0.0)) return FingerCheck();
+  const double range = 0.5 * grasp.opening_width + p.finger_thickness;
+  return fingersOn(binBand(points, grasp, range + p.resolution, p), 0.0, grasp, height, p);
+}
+
+GraspFit centerAndCheck(const std::vector<Eigen::Vector3f>& points, Grasp& grasp, double height,
+                        const CenteringParameters& p) {
+  GraspFit fit;
+  const bool centre = p.max_shift > 0.0, check = p.min_reach > 0.0;
+  if (!centre && !check) return fit;
+  const double range =
+      0.5 * grasp.opening_width + (centre ? p.max_shift : 0.0) + p.finger_thickness;
+  const ClosingBins b = binBand(points, grasp, range + p.resolution, p);
+  if (centre) fit.centering = centreOn(b, grasp, p);
+  if (check) fit.fingers = fingersOn(b, fit.centering.shift, grasp, height, p);
+  return fit;
 }
 
 }  // namespace haf_grasp

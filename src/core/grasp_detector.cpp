@@ -627,8 +627,7 @@ DetectionResult GraspDetector::detect(const pcl::PointCloud<pcl::PointXYZ>& clou
   for (std::size_t k = 0;
        k < all.size() && result.grasps.size() < static_cast<std::size_t>(params_.top_k); ++k) {
     Grasp centred = *all[k].g;
-    centerGrasp(prep.points, centred, cp);
-    if (checkFingers(prep.points, centred, centred.center.z(), cp).outcome ==
+    if (centerAndCheck(prep.points, centred, centred.center.z(), cp).fingers.outcome ==
         FingerOutcome::kBlocked) {
       ++result.grasps_unreachable;
       continue;

@@ -145,8 +145,10 @@ def test_grasp_centring_parameters_match_the_cli_options():
     assert_same_grasps(off, detector("top").detect(read_pcd(path), top_k=5, center_max_shift=0.0))
     deep = haf_detect(path, "--top", "5", "--center-drop", "0.02")
     assert_same_grasps(deep, detector("top").detect(read_pcd(path), top_k=5, center_drop=0.02))
-    # centring moves some of the five grasps on this cloud, and none by more than 2 cm
-    on = haf_detect(path, "--top", "5")
+    # centring moves some of the five grasps on this cloud, and none by more than 2 cm (finger
+    # reach off on both sides, else the two lists need not hold the same grasps)
+    on = haf_detect(path, "--top", "5", "--min-reach", "0")
+    off = haf_detect(path, "--top", "5", "--center-shift", "0", "--min-reach", "0")
     moved = [np.linalg.norm(np.subtract(a["center"], b["center"]))
              for a, b in zip(on["grasps"], off["grasps"])]
     assert max(moved) > 0.001 and max(moved) <= 0.02 + 1e-6

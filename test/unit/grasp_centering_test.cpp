@@ -235,3 +235,34 @@ TEST(FingerReach, OnlyNeighboursUnderTheFingersCount) {
   EXPECT_EQ(fingers({target, {0.045f, 0.08f, 0.04f}}, graspAt(0.0, 0.05, 0.06)).outcome,
             FingerOutcome::kClear);
 }
+
+// The detector's one-pass centerAndCheck() gives what centerGrasp() then checkFingers() give:
+// a grasp 1 cm off a 4 cm block moves to its middle; a neighbour at 4.5-8 cm, 4 cm high, is
+// under the right finger only after that move (before it, the zone is [3, 4) cm: clear).
+TEST(FingerReach, OnePassEqualsCentringThenChecking) {
+  const std::vector<Block> scene{{-0.02f, 0.02f, 0.05f}, {0.045f, 0.08f, 0.04f}};
+  const auto pts = blocksOnTable(scene);
+  Grasp a = graspAt(-0.01, 0.05), b = a;
+  const CenteringParameters p;
+  EXPECT_EQ(checkFingers(pts, a, 0.05, p).outcome, FingerOutcome::kClear);
+  const CenteringResult c = centerGrasp(pts, a, p);
+  const FingerCheck f = checkFingers(pts, a, 0.05, p);
+  const GraspFit fit = centerAndCheck(pts, b, 0.05, p);
+  EXPECT_EQ(c.outcome, CenteringOutcome::kShifted);
+  EXPECT_EQ(fit.centering.outcome, c.outcome);
+  EXPECT_NEAR(fit.centering.shift, 0.01, 1e-9);
+  EXPECT_NEAR(b.center.x(), a.center.x(), 1e-12);
+  EXPECT_EQ(f.outcome, FingerOutcome::kBlocked);
+  EXPECT_EQ(fit.fingers.outcome, FingerOutcome::kBlocked);
+  EXPECT_NEAR(fit.fingers.reach, f.reach, 1e-6);
+  EXPECT_NEAR(fit.fingers.reach, 0.01, 1e-6);
+  // Both off: nothing moves, nothing is checked.
+  CenteringParameters off;
+  off.max_shift = 0.0;
+  off.min_reach = 0.0;
+  Grasp o = graspAt(-0.01, 0.05);
+  const GraspFit none = centerAndCheck(pts, o, 0.05, off);
+  EXPECT_EQ(none.centering.outcome, CenteringOutcome::kOff);
+  EXPECT_EQ(none.fingers.outcome, FingerOutcome::kOff);
+  EXPECT_DOUBLE_EQ(o.center.x(), -0.01);
+}

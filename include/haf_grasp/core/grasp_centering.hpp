@@ -78,4 +78,14 @@ struct FingerCheck {
 FingerCheck checkFingers(const std::vector<Eigen::Vector3f>& points, const Grasp& grasp,
                          double height, const CenteringParameters& params);
 
+struct GraspFit {
+  CenteringResult centering;
+  FingerCheck fingers;
+};
+
+/// centerGrasp() then checkFingers() on the centred grasp, from one pass over @p points (the
+/// detector's per-grasp cost): the same outcomes, up to where the 5 mm bins fall.
+GraspFit centerAndCheck(const std::vector<Eigen::Vector3f>& points, Grasp& grasp, double height,
+                        const CenteringParameters& params);
+
 }  // namespace haf_grasp

@@ -65,7 +65,9 @@ struct DetectorParameters {
   double flat_object_prominence = 0.01;  ///< [m]
   double max_opening_width = 0.10;       ///< [m] fully open gripper the model was trained for
   /// The returned grasps move along their closing axis to the middle of the object between
-  /// their fingers (centerGrasp(); centering.max_shift = 0: the window centres, as the paper).
+  /// their fingers (centerGrasp(); centering.max_shift = 0: the window centres, as the paper),
+  /// and grasps whose open fingers cannot reach centering.min_reach down are left out, the next
+  /// ranked ones taking their place (checkFingers(); min_reach = 0: off).
   CenteringParameters centering;
   bool fit_table = false;  ///< estimate the table plane (input is a camera frame)
   /// A known input -> table transform (e.g. tf, or a camera pose in a z-up world with the table
