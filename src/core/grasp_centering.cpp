@@ -38,7 +38,8 @@ const char* toString(FingerOutcome o) {
 
 namespace {
 
-/// Occupancy of bins along the closing axis: bin j covers u in [lo + j res, lo + (j+1) res).
+/// The band's points binned along the closing axis (their highest rise above the grasp centre,
+/// and occupancy down to `level` below it): bin j covers u in [lo + j res, lo + (j+1) res).
 struct ClosingBins {
   double lo = 0.0, res = 0.005;
   std::vector<float> rise;  ///< [m] highest point above the centre (-inf: none)
