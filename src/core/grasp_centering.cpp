@@ -165,20 +165,6 @@ FingerCheck fingersOn(const ClosingBins& b, double shift, const Grasp& grasp, do
 
 }  // namespace
 
-CenteringResult centerGrasp(const std::vector<Eigen::Vector3f>& points, Grasp& grasp,
-                            const CenteringParameters& p) {
-  if (!(p.max_shift > 0.0)) return CenteringResult();
-  const double range = 0.5 * grasp.opening_width + p.max_shift + p.finger_thickness;
-  return centreOn(binBand(points, grasp, range + p.resolution, p), grasp, p);
-}
-
-FingerCheck checkFingers(const std::vector<Eigen::Vector3f>& points, const Grasp& grasp,
-                         double height, const CenteringParameters& p) {
-  if (!(p.min_reach > 0.0)) return FingerCheck();
-  const double range = 0.5 * grasp.opening_width + p.finger_thickness;
-  return fingersOn(binBand(points, grasp, range + p.resolution, p), 0.0, grasp, height, p);
-}
-
 GraspFit centerAndCheck(const std::vector<Eigen::Vector3f>& points, Grasp& grasp, double height,
                         const CenteringParameters& p) {
   GraspFit fit;
@@ -190,6 +176,21 @@ GraspFit centerAndCheck(const std::vector<Eigen::Vector3f>& points, Grasp& grasp
   if (centre) fit.centering = centreOn(b, grasp, p);
   if (check) fit.fingers = fingersOn(b, fit.centering.shift, grasp, height, p);
   return fit;
+}
+
+CenteringResult centerGrasp(const std::vector<Eigen::Vector3f>& points, Grasp& grasp,
+                            const CenteringParameters& p) {
+  CenteringParameters centre_only = p;
+  centre_only.min_reach = 0.0;
+  return centerAndCheck(points, grasp, 0.0, centre_only).centering;
+}
+
+FingerCheck checkFingers(const std::vector<Eigen::Vector3f>& points, const Grasp& grasp,
+                         double height, const CenteringParameters& p) {
+  CenteringParameters check_only = p;
+  check_only.max_shift = 0.0;
+  Grasp unchanged = grasp;
+  return centerAndCheck(points, unchanged, height, check_only).fingers;
 }
 
 }  // namespace haf_grasp

@@ -24,7 +24,7 @@ struct CenteringParameters {
   double resolution = 0.005;       ///< [m] bins along the closing axis; a gap of one is bridged
   double clearance = 0.002;        ///< [m] the object must fit the opening with this per finger
   /// [m] a grasp whose open fingers cannot reach this far below its centre, or to the table if
-  /// that is nearer, is not returned (fingerReach()); 0 = off
+  /// that is nearer, is not returned (checkFingers()); 0 = off
   double min_reach = 0.03;
   /// [m] reaching the table means reaching this close to it (the sensor's noise)
   double table_margin = 0.005;
