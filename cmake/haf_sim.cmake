@@ -6,6 +6,7 @@ find_package(yaml-cpp REQUIRED)
 haf_add_ros_free_library(haf_grasp_sim
   src/sim/error.cpp
   src/sim/mesh.cpp
+  src/sim/convex_parts.cpp
   src/sim/object.cpp
   src/sim/procedural.cpp
   src/sim/mujoco_model.cpp

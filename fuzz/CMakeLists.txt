@@ -46,7 +46,7 @@ target_link_libraries(fuzz_core PUBLIC ${LIBSVM_LIBRARY} Eigen3::Eigen nlohmann_
   PNG::PNG ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES} ${PCL_SAMPLE_CONSENSUS_LIBRARIES} pthread)
 
 add_library(fuzz_sim STATIC
-  ${src}/sim/error.cpp ${src}/sim/mesh.cpp ${src}/sim/object.cpp ${src}/sim/procedural.cpp
+  ${src}/sim/error.cpp ${src}/sim/mesh.cpp ${src}/sim/convex_parts.cpp ${src}/sim/object.cpp ${src}/sim/procedural.cpp
   ${src}/sim/mujoco_model.cpp ${src}/sim/physics.cpp ${src}/sim/scene.cpp ${src}/sim/gripper.cpp)
 target_include_directories(fuzz_sim SYSTEM PUBLIC ${YAML_CPP_INCLUDE_DIR})
 target_link_libraries(fuzz_sim PUBLIC fuzz_core mujoco::mujoco ${YAML_CPP_LIBRARIES})

@@ -1,6 +1,7 @@
 #include "haf_grasp/sim/object.hpp"
 #include "haf_grasp/core/types.hpp"
 
+#include "haf_grasp/sim/convex_parts.hpp"
 #include "haf_grasp/sim/error.hpp"
 
 #include <dirent.h>
@@ -29,17 +30,15 @@ ObjectModel makeMeshModel(const std::string& name, const std::string& source, Tr
   const Eigen::Vector3d centre = 0.5 * (mesh.minCorner() + mesh.maxCorner());
   for (auto& v : mesh.vertices) v -= centre;
   model.mesh_offset = -centre;
-  // Each vertex-connected component is one convex collision part (one MuJoCo mesh geom); a
-  // flat sheet or a stray edge has no volume, so the physics could not give it mass or contacts.
-  const auto components = connectedComponents(mesh);
-  for (std::size_t k = 0; k < components.size(); ++k) {
-    TriangleMesh hull = convexHull(components[k]);
-    if (hull.vertices.empty())
-      throw SimError(SimErrorCode::kBadMesh, "mesh '" + source + "' is degenerate: part " +
-                                                 std::to_string(k + 1) + " of " +
-                                                 std::to_string(components.size()) +
-                                                 " spans no volume (flat or a stray edge)");
-    model.convex_parts.push_back(hull.vertices);
+  // Each convex part is one MuJoCo mesh geom; a flat sheet or a stray edge has no volume, so
+  // the physics could not give it mass or contacts.
+  const auto parts = convexParts(mesh);
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    if (parts[k].empty())
+      throw SimError(SimErrorCode::kBadMesh,
+                     "mesh '" + source + "' is degenerate: part " + std::to_string(k + 1) + " of " +
+                         std::to_string(parts.size()) + " spans no volume (flat or a stray edge)");
+    model.convex_parts.push_back(parts[k]);
   }
   model.render_mesh = std::move(mesh);
   return model;

@@ -72,7 +72,7 @@ std::uint64_t examplesFingerprint(const JudgedDatasetParameters& d, std::uint64_
                                   const std::string& mesh_dir) {
   Fingerprint f;
   // The judge and scene code version: bump when a change there changes the labels.
-  f.add(std::string("mujoco-judge-2"));
+  f.add(std::string("mujoco-judge-3"));  // 3: hollow objects keep their closed surfaces
   f.add(static_cast<std::int64_t>(seed)).add(mesh_dir).add(std::int64_t{d.scenes});
   for (double m : {d.mix.single, d.mix.pile, d.mix.packed, d.mix.basket, d.mix.stacked}) f.add(m);
   f.add(std::int64_t{d.min_objects}).add(std::int64_t{d.max_objects}).add(d.mesh_fraction);

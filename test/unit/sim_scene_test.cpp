@@ -1,4 +1,5 @@
 // Objects and scenes: mesh loading, object folders, procedural objects, seeded settling.
+#include "haf_grasp/sim/convex_parts.hpp"
 #include "haf_grasp/sim/error.hpp"
 #include "haf_grasp/sim/scene.hpp"
 
@@ -134,6 +135,89 @@ TEST(SimObjects, DegeneratePartOrNoVolumeIsRefusedWithTheFileNamed) {
     }
   }
   EXPECT_THROW(loadMeshModel(dir + "/with_flat_part.obj", 0.0), SimError);
+}
+
+namespace {
+
+// ASCII STL facets of the axis-aligned box [x0, x1] x [y0, y1] x [z0, z1] in cm (12 triangles).
+// The loader welds equal corners, also across boxes, as V-HACD hulls stored as one mesh share
+// the vertices where they touch.
+std::string stlBox(double x0, double y0, double z0, double x1, double y1, double z1) {
+  auto corner = [&](int k) {
+    return std::to_string((k & 1 ? x1 : x0) / 100) + " " + std::to_string((k & 2 ? y1 : y0) / 100) +
+           " " + std::to_string((k & 4 ? z1 : z0) / 100);
+  };
+  const int f[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                        {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  std::string s;
+  for (const auto& t : f)
+    s += "facet normal 0 0 0\n outer loop\n vertex " + corner(t[0]) + "\n vertex " + corner(t[1]) +
+         "\n vertex " + corner(t[2]) + "\n endloop\nendfacet\n";
+  return s;
+}
+
+// An open-topped 8 x 8 x 6 cm cup, 1 cm walls, as a decomposition: a bottom and four walls, the
+// x = 0 wall in two halves. Every box's corners are the bottom's top corners or other walls'
+// corners, so the whole mesh is one vertex-connected component.
+std::string stlCup() {
+  return "solid cup\n" + stlBox(0, 0, 0, 8, 8, 1) +             // bottom, 64 cm^3
+         stlBox(0, 0, 1, 1, 4, 6) + stlBox(0, 4, 1, 1, 8, 6) +  // wall x = 0, 2 x 20 cm^3
+         stlBox(7, 0, 1, 8, 8, 6) +                             // wall x = 8, 40 cm^3
+         stlBox(1, 0, 1, 7, 1, 6) + stlBox(1, 7, 1, 7, 8, 6) +  // walls y = 0, 8, 2 x 30 cm^3
+         "endsolid cup\n";
+}
+
+double partsVolume(const std::vector<std::vector<Eigen::Vector3d>>& parts) {
+  double v = 0.0;
+  for (const auto& p : parts) v += convexVolume(convexHull(p));
+  return v;
+}
+
+}  // namespace
+
+// The cup's boxes are its closed surfaces. They hold 64 + 2 * 40 + 2 * 30 = 204 cm^3 of the
+// 384 cm^3 solid hull (53 % < 60 %), so the cup is split. The two halves of the x = 0 wall merge
+// at no added volume; any other merge adds at least a 6 x 7 / 2 x 5 = 105 cm^3 prism (27 % of the
+// hull, over the 2 % allowed), so five parts remain and the cup stays hollow.
+TEST(SimConvexParts, AHollowDecompositionKeepsItsPartsApart) {
+  const std::string dir = tempDir("sim_convex_parts");
+  writeText(dir + "/cup.stl", stlCup());
+  const TriangleMesh mesh = loadMesh(dir + "/cup.stl");
+  ASSERT_EQ(connectedComponents(mesh).size(), 1u);
+  // The six boxes, and the four triangles of the face the wall halves share: each of its edges
+  // has four users, so those triangles join nothing. They span no volume and their corners are
+  // the halves' corners, so they are left out of the parts.
+  EXPECT_EQ(closedShells(mesh).size(), 10u);
+  const auto parts = convexParts(mesh);
+  EXPECT_EQ(parts.size(), 5u);
+  EXPECT_NEAR(partsVolume(parts), 204e-6, 1e-9);
+  const ObjectModel m = loadMeshModel(dir + "/cup.stl", 0.1);
+  EXPECT_EQ(m.convex_parts.size(), 5u);
+  // Solid below the fill threshold: never split, it is its hull (the old judge).
+  const auto solid = convexParts(mesh, {0.0, 0.02});
+  ASSERT_EQ(solid.size(), 1u);
+  EXPECT_NEAR(partsVolume(solid), 384e-6, 1e-9);
+  // Every merge allowed: the hull again. The halves of the x = 0 wall merge at any threshold.
+  EXPECT_EQ(convexParts(mesh, {0.6, 1.0}).size(), 1u);
+  EXPECT_EQ(convexParts(mesh, {0.6, 1e-3}).size(), 5u);
+  // A 105 cm^3 merge (27.3 % of the hull) is allowed at 30 %: walls join, fewer parts.
+  EXPECT_LT(convexParts(mesh, {0.6, 0.30}).size(), 5u);
+}
+
+// Two touching boxes that fill their hull (a solid object stored as two parts) stay one part.
+TEST(SimConvexParts, ASolidDecompositionIsItsHull) {
+  const std::string dir = tempDir("sim_convex_parts_solid");
+  writeText(dir + "/two.stl",
+            "solid two\n" + stlBox(0, 0, 0, 2, 3, 2) + stlBox(0, 0, 2, 2, 3, 4) + "endsolid two\n");
+  const TriangleMesh mesh = loadMesh(dir + "/two.stl");
+  EXPECT_EQ(closedShells(mesh).size(), 6u);  // two boxes and the four triangles of their face
+  const auto parts = convexParts(mesh);
+  ASSERT_EQ(parts.size(), 1u);
+  EXPECT_NEAR(partsVolume(parts), 24e-6, 1e-9);
+  // One closed box is one part; two boxes apart are two.
+  writeText(dir + "/apart.stl",
+            "solid a\n" + stlBox(0, 0, 0, 2, 3, 2) + stlBox(5, 0, 0, 7, 3, 2) + "endsolid a\n");
+  EXPECT_EQ(convexParts(loadMesh(dir + "/apart.stl")).size(), 2u);
 }
 
 TEST(SimObjects, FolderNeedsEveryMass) {
