@@ -18,6 +18,8 @@
 //                   [--votes N] (judgements per window, odd) [--split-votes drop|weight]
 //                   [--hard-cases PERCENT] (share of hard-case scenes)
 //                   [--camera side|head] [--views N] (the clouds of the judged scenes)
+//                   [--labels window|centred] (judge the window's grasp, or it centred as
+//                   detect() returns it)
 //                   [--bench-model NAME=DIR ...] (other model folders in the same benchmark)
 //       the judge-labelled pipeline (src/training/pipeline.cpp): writes the model folder,
 //       MANIFEST.md and report.md with the paper's evaluations.
@@ -194,7 +196,7 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   long features = -1, pool = -1, max_train = -1;
   long seed = 1, train_scenes = -1, test_scenes = -1, search_scenes = -1, search_test_scenes = -1,
        bench_rounds = -1, threads = 0, prefilter_scenes = -1, votes = -1, hard = -1, views = -1;
-  std::string split, camera;
+  std::string split, camera, labels;
   std::vector<std::pair<std::string, std::string>> bench_models;
   for (ArgWalker w(args); !w.done(); w.next()) {
     auto value = [&w]() { return w.value(); };
@@ -247,6 +249,8 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
       hard = parseInt(a, value(), 0, 100);
     else if (a == "--camera")
       camera = value();
+    else if (a == "--labels")
+      labels = value();
     else if (a == "--views")
       views = parseInt(a, value(), 1, 2);
     else if (a == "--bench-model") {
@@ -285,6 +289,8 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   if (votes > 0 && votes % 2 == 0) throw UsageError("--votes must be odd");
   if (!split.empty() && split != "drop" && split != "weight")
     throw UsageError("--split-votes must be drop or weight");
+  if (!labels.empty() && labels != "window" && labels != "centred")
+    throw UsageError("--labels must be window or centred");
   if (!split.empty())
     p.split_votes = split == "drop" ? PipelineParameters::SplitVotes::kDrop
                                     : PipelineParameters::SplitVotes::kDownWeight;
@@ -294,6 +300,7 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
     if (hard >= 0) d->hard_case_fraction = hard / 100.0;
     if (views > 0) d->views = static_cast<int>(views);
     if (!camera.empty()) d->camera = sim::cameraSetupFromString(camera);
+    if (!labels.empty()) d->centred_labels = labels == "centred";
   }
   p.bench_models = bench_models;
   const PipelineReport r = runPipeline(p, out, work, command_line, std::cerr);

@@ -93,6 +93,11 @@ std::uint64_t examplesFingerprint(const JudgedDatasetParameters& d, std::uint64_
   f.add(j.max_close_time).add(j.lift_height).add(j.lift_speed).add(j.hold_time);
   f.add(j.held_height).add(j.time_step).add(std::int64_t{j.solver_iterations});
   f.add(std::int64_t{j.noslip_iterations}).add(j.impratio);
+  if (d.centred_labels) {  // enters only when enabled, so the earlier caches stay valid
+    const CenteringParameters& c = d.centering;
+    f.add(std::string("centred")).add(c.max_shift).add(c.drop).add(c.finger_width);
+    f.add(c.finger_thickness).add(c.resolution).add(c.clearance);
+  }
   // Added after the vertical-only datasets: enters only when enabled, so their caches stay valid.
   if (d.search_fraction > 0.0) {
     f.add(std::string("search")).add(d.search_fraction);

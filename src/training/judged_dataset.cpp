@@ -226,7 +226,8 @@ JudgedDataset oneScene(const sim::ObjectSet& objects, sim::SceneType type, HardC
 
     for (int idx : chosen) {
       const Window& win = grid.windows[static_cast<std::size_t>(idx)];
-      const Grasp g = windowGrasp(grid, win, h, p.gripper.max_opening);
+      Grasp g = windowGrasp(grid, win, h, p.gripper.max_opening);
+      if (p.centred_labels) centerGrasp(pts, g, p.centering);
       const auto t0 = std::chrono::steady_clock::now();
       const VoteResult v = judgeWithVotes(scene, g, p, judge, rng);
       out.judge_seconds +=

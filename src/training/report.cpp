@@ -138,6 +138,11 @@ const char* kSceneNames[] = {"single", "pile", "packed", "basket", "stacked"};
 void writeLabels(std::ostream& md, const PipelineReport& rep) {
   const PipelineParameters& p = rep.params;
   const JudgedDatasetParameters& d = p.train_data;
+  md << (d.centred_labels
+             ? "The grasp judged for a window is its grasp centred on the object between the "
+               "fingers, as the detector returns it (centerGrasp(), at most " +
+                   fixed(d.centering.max_shift * 100, 0) + " cm along the closing axis). "
+             : std::string("The grasp judged for a window is the window's own, uncentred. "));
   if (d.votes <= 1)
     md << "Each window's grasp is judged once. ";
   else

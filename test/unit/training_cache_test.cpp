@@ -67,6 +67,13 @@ TEST(Fingerprint, HashesCanonicalLittleEndianBytes) {
             Fingerprint().add(static_cast<std::int64_t>(0x3FF0000000000000ll)).value());
 }
 
+namespace {
+std::uint64_t centredFingerprint(JudgedDatasetParameters p) {
+  p.centred_labels = true;
+  return examplesFingerprint(p, 1, "");
+}
+}  // namespace
+
 TEST(ExamplesFingerprint, FollowsEveryLabelParameterNotThreads) {
   JudgedDatasetParameters p;
   const std::uint64_t base = examplesFingerprint(p, 1, "");
@@ -91,6 +98,17 @@ TEST(ExamplesFingerprint, FollowsEveryLabelParameterNotThreads) {
   q = p;
   q.gripper.closing_force += 1;
   EXPECT_NE(examplesFingerprint(q, 1, ""), base);
+  // Centred labels: off, the centring parameters do not matter; on, they do.
+  q = p;
+  q.centering.max_shift = 0.01;
+  EXPECT_EQ(examplesFingerprint(q, 1, ""), base);
+  q.centred_labels = true;
+  const std::uint64_t centred = examplesFingerprint(q, 1, "");
+  EXPECT_NE(centred, base);
+  q.centering.max_shift = 0.02;
+  EXPECT_NE(examplesFingerprint(q, 1, ""), centred);
+  q.centering.min_reach = 0.0;  // the reach check does not change the judged grasp
+  EXPECT_EQ(examplesFingerprint(q, 1, ""), centredFingerprint(p));
   // The full-search draws: off, their lists do not matter (vertical-only caches stay valid).
   q = p;
   q.search_widths = {0.5};

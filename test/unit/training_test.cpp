@@ -454,6 +454,26 @@ TEST(JudgedDataset, SmallBoxCentredIsPositiveWideBoxIsNot) {
   EXPECT_EQ(w.data.positives(), 0);
 }
 
+// Windows on a lone 5 cm box: a window's centre is anywhere on the box's top (1 cm grid), up to
+// 2 cm off its middle; more than 1.5 cm off along the closing axis and a finger (1.5 cm
+// clearance per side) lands on the box. Centred, the grasp closes across the box. The same seed
+// draws the same windows (the votes' draws do not depend on the outcomes), so centred labels must
+// give more successes, with the same heights.
+TEST(JudgedDataset, CentredLabelsJudgeTheGraspAsTheDetectorReturnsIt) {
+  JudgedDatasetParameters p = singleObjectScenes();
+  p.scenes = 6;
+  p.judged_per_roll = 6;
+  sim::ObjectSet small;
+  small.models = {std::make_shared<const sim::ObjectModel>(
+      sim::makeBoxModel("small", Eigen::Vector3d(0.025, 0.025, 0.04), 0.2))};
+  const JudgedDataset window = generateJudgedDataset(small, nullptr, p, 11);
+  p.centred_labels = true;
+  const JudgedDataset centred = generateJudgedDataset(small, nullptr, p, 11);
+  ASSERT_GT(window.data.size(), 0u);
+  EXPECT_EQ(centred.data.heights, window.data.heights);
+  EXPECT_GT(centred.data.positives(), window.data.positives());
+}
+
 TEST(Pipeline, QuickProfileBeatsChanceAndShipsALoadableModel) {
   const std::string out = test::scratchDir("haf_quick_model"),
                     work = test::scratchDir("haf_quick_work");

@@ -11,6 +11,7 @@
 // the label is the majority; a window whose votes are split is marked (not unanimous).
 #pragma once
 
+#include "haf_grasp/core/grasp_centering.hpp"
 #include "haf_grasp/core/window_grid.hpp"
 #include "haf_grasp/sim/depth_sensor.hpp"
 #include "haf_grasp/sim/grasp_judge.hpp"
@@ -87,6 +88,12 @@ struct JudgedDatasetParameters {
   /// model retrained with them was worse in clutter (README, doc/training.md), so the shipped
   /// model is trained on windows >= 2 cm and the rule acts at detection only.
   WindowGridParameters grid = trainingGrid();
+  /// Judge each window's grasp as detect() returns it: centred on the object between the
+  /// fingers (centerGrasp() with `centering`). A grasp whose fingers cannot reach down
+  /// (checkFingers()) is still judged as centred; detect() would leave it out. false = the
+  /// window's own grasp, as before issue 14's hollow-object session.
+  bool centred_labels = false;
+  CenteringParameters centering;
   sim::GripperParameters gripper;  ///< the hand that executes the grasps (fully open)
   sim::JudgeParameters judge;
   int threads = 0;  ///< 0 = hardware concurrency; the result does not depend on it
