@@ -14,6 +14,7 @@ namespace sim {
 
 namespace {
 
+/// Union-find over 0..n-1 (path halving).
 class UnionFind {
  public:
   explicit UnionFind(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
@@ -27,17 +28,14 @@ class UnionFind {
   std::vector<int> parent_;
 };
 
-/// Groups 0..n-1 by their root, in order of each group's first member.
-std::vector<std::vector<int>> groups(UnionFind& sets, std::size_t n) {
+/// Groups 0..n-1 by key(i), in order of each group's first member.
+template <class Key>
+std::vector<std::vector<int>> groupBy(std::size_t n, Key key) {
   std::map<int, std::size_t> slot;
   std::vector<std::vector<int>> out;
   for (std::size_t i = 0; i < n; ++i) {
-    const int root = sets.find(static_cast<int>(i));
-    auto it = slot.find(root);
-    if (it == slot.end()) {
-      it = slot.emplace(root, out.size()).first;
-      out.emplace_back();
-    }
+    const auto it = slot.emplace(key(static_cast<int>(i)), out.size()).first;
+    if (it->second == out.size()) out.emplace_back();
     out[it->second].push_back(static_cast<int>(i));
   }
   return out;
@@ -75,6 +73,13 @@ std::vector<int> vertexIds(const TriangleMesh& mesh, const std::vector<int>& tri
   return ids;
 }
 
+std::vector<Eigen::Vector3d> pointsOf(const TriangleMesh& mesh, const std::vector<int>& ids) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(ids.size());
+  for (int k : ids) out.push_back(mesh.vertices[static_cast<std::size_t>(k)]);
+  return out;
+}
+
 /// Pieces of one component (its closed surfaces) with their neighbours. A surface that spans no
 /// volume is left out if all its vertices are on other surfaces (the shared face of two hulls that
 /// touch face to face); otherwise (an open sheet) there are no pieces.
@@ -85,9 +90,7 @@ std::vector<Piece> shellPieces(const TriangleMesh& mesh,
   std::unordered_map<int, std::vector<int>> users;  // mesh vertex -> pieces using it
   for (const auto& shell : shells) {
     const std::vector<int> ids = vertexIds(mesh, shell);
-    std::vector<Eigen::Vector3d> points;
-    for (int k : ids) points.push_back(mesh.vertices[static_cast<std::size_t>(k)]);
-    Piece p = hullPiece(points);
+    Piece p = hullPiece(pointsOf(mesh, ids));
     if (p.hull.empty()) {
       flat.push_back(ids);
       continue;
@@ -161,36 +164,28 @@ std::vector<std::vector<int>> closedShells(const TriangleMesh& mesh) {
   UnionFind sets(mesh.triangles.size());
   for (const auto& e : edge_users)
     if (e.second.size() == 2) sets.join(e.second[0], e.second[1]);
-  return groups(sets, mesh.triangles.size());
+  return groupBy(mesh.triangles.size(), [&sets](int i) { return sets.find(i); });
 }
 
 std::vector<std::vector<Eigen::Vector3d>> convexParts(const TriangleMesh& mesh,
                                                       const ConvexPartsParameters& params) {
-  UnionFind by_vertex(mesh.vertices.size());
-  for (const auto& t : mesh.triangles) {
-    by_vertex.join(t[0], t[1]);
-    by_vertex.join(t[2], t[1]);
-  }
   // Closed surfaces grouped by their vertex-connected component, components in order of their
   // first triangle.
-  std::map<int, std::size_t> slot;
-  std::vector<std::vector<std::vector<int>>> components;
-  for (auto& shell : closedShells(mesh)) {
-    const int root = by_vertex.find(mesh.triangles[static_cast<std::size_t>(shell.front())][0]);
-    auto it = slot.find(root);
-    if (it == slot.end()) {
-      it = slot.emplace(root, components.size()).first;
-      components.emplace_back();
-    }
-    components[it->second].push_back(std::move(shell));
-  }
+  const std::vector<int> component = vertexComponents(mesh);
+  const std::vector<std::vector<int>> all_shells = closedShells(mesh);
+  const auto by_component = groupBy(all_shells.size(), [&](int s) {
+    const auto& first = mesh.triangles[static_cast<std::size_t>(all_shells[s].front())];
+    return component[static_cast<std::size_t>(first[0])];
+  });
   std::vector<std::vector<Eigen::Vector3d>> parts;
-  for (const auto& shells : components) {
+  for (const auto& members : by_component) {
+    std::vector<std::vector<int>> shells;
     std::vector<int> all;
-    for (const auto& s : shells) all.insert(all.end(), s.begin(), s.end());
-    std::vector<Eigen::Vector3d> points;
-    for (int k : vertexIds(mesh, all)) points.push_back(mesh.vertices[static_cast<std::size_t>(k)]);
-    const Piece whole = hullPiece(points);
+    for (int s : members) {
+      shells.push_back(all_shells[s]);
+      all.insert(all.end(), shells.back().begin(), shells.back().end());
+    }
+    const Piece whole = hullPiece(pointsOf(mesh, vertexIds(mesh, all)));
     std::vector<Piece> pieces =
         shells.size() > 1 ? shellPieces(mesh, shells) : std::vector<Piece>{};
     double filled = 0.0;

@@ -199,7 +199,7 @@ TriangleMesh loadMesh(const std::string& path) {
   return mesh;
 }
 
-std::vector<std::vector<Eigen::Vector3d>> connectedComponents(const TriangleMesh& mesh) {
+std::vector<int> vertexComponents(const TriangleMesh& mesh) {
   std::vector<int> parent(mesh.vertices.size());
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&parent](int a) {
@@ -210,17 +210,26 @@ std::vector<std::vector<Eigen::Vector3d>> connectedComponents(const TriangleMesh
     parent[find(t[0])] = find(t[1]);
     parent[find(t[2])] = find(t[1]);
   }
-  std::map<int, std::size_t> slot;
-  std::vector<std::vector<Eigen::Vector3d>> parts;
+  std::map<int, int> number;
+  std::vector<int> component(mesh.vertices.size());
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+    component[i] =
+        number.emplace(find(static_cast<int>(i)), static_cast<int>(number.size())).first->second;
+  return component;
+}
+
+std::vector<std::vector<Eigen::Vector3d>> connectedComponents(const TriangleMesh& mesh) {
+  const std::vector<int> component = vertexComponents(mesh);
   std::vector<bool> used(mesh.vertices.size(), false);
   for (const auto& t : mesh.triangles)
     for (int k : t) used[k] = true;
+  std::map<int, std::size_t> slot;
+  std::vector<std::vector<Eigen::Vector3d>> parts;
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     if (!used[i]) continue;
-    const int root = find(static_cast<int>(i));
-    auto it = slot.find(root);
+    auto it = slot.find(component[i]);
     if (it == slot.end()) {
-      it = slot.emplace(root, parts.size()).first;
+      it = slot.emplace(component[i], parts.size()).first;
       parts.emplace_back();
     }
     parts[it->second].push_back(mesh.vertices[i]);

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <utility>
 
 namespace haf_grasp {
 namespace sim {
@@ -32,13 +33,13 @@ ObjectModel makeMeshModel(const std::string& name, const std::string& source, Tr
   model.mesh_offset = -centre;
   // Each convex part is one MuJoCo mesh geom; a flat sheet or a stray edge has no volume, so
   // the physics could not give it mass or contacts.
-  const auto parts = convexParts(mesh);
+  auto parts = convexParts(mesh);
   for (std::size_t k = 0; k < parts.size(); ++k) {
     if (parts[k].empty())
       throw SimError(SimErrorCode::kBadMesh,
                      "mesh '" + source + "' is degenerate: part " + std::to_string(k + 1) + " of " +
                          std::to_string(parts.size()) + " spans no volume (flat or a stray edge)");
-    model.convex_parts.push_back(parts[k]);
+    model.convex_parts.push_back(std::move(parts[k]));
   }
   model.render_mesh = std::move(mesh);
   return model;

@@ -32,7 +32,12 @@ TriangleMesh loadMesh(const std::string& path);
 ///        an index out of range, or a bounding box thinner than 0.1 mm in some axis.
 void validateMesh(const TriangleMesh& mesh, const std::string& what);
 
-/// Splits the mesh into vertex-connected components; returns each component's vertex set.
+/// The vertex-connected component of each vertex (vertices joined through triangles), numbered
+/// 0, 1, ... in order of each component's first vertex; a vertex no triangle uses is alone.
+std::vector<int> vertexComponents(const TriangleMesh& mesh);
+
+/// Splits the mesh into vertex-connected components; returns each component's vertex set
+/// (vertices that no triangle uses are left out).
 std::vector<std::vector<Eigen::Vector3d>> connectedComponents(const TriangleMesh& mesh);
 
 /// Convex hull of @p points as a closed triangle mesh (incremental beneath-beyond algorithm).
