@@ -9,6 +9,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,7 +38,8 @@ const char* kUsageText =
     "                  [--search-size SX SY] [--profile top|full] [--png FILE] [--model DIR]\n"
     "                  [--max-time S] [--threshold Q] [--threads N] [--min-height M] "
     "[--flat-height M] "
-    "[--center-shift M] [--center-drop M] [--min-reach M] [--no-prefilter]";
+    "[--center-shift M] [--center-drop M] [--min-reach M] [--no-prefilter]\n"
+    "                  [--sensor-origin X Y Z | --no-sensor-origin]";
 
 using cli::number;
 
@@ -52,6 +54,10 @@ int run(const std::vector<std::string>& args) {
   double flat_height = p.flat_object_height;
   CenteringParameters centering = p.centering;
   bool use_prefilter = true;
+  // The sensor's position, input frame: the origin of a camera-frame cloud (a camera pose file
+  // or --fit-table), --sensor-origin for a table-frame one; unknown otherwise.
+  std::optional<Eigen::Vector3f> sensor;
+  bool no_sensor = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> const std::string& {
@@ -103,6 +109,12 @@ int run(const std::vector<std::string>& args) {
     } else if (a == "--min-reach") {
       centering.min_reach = number(a, value());
       if (!(centering.min_reach >= 0.0)) throw UsageError("--min-reach must be >= 0 m");
+    } else if (a == "--sensor-origin") {
+      Eigen::Vector3f s;
+      for (int k = 0; k < 3; ++k) s[k] = static_cast<float>(number(a, value()));
+      sensor = s;
+    } else if (a == "--no-sensor-origin") {
+      no_sensor = true;
     } else if (a == "--no-prefilter") {
       use_prefilter = false;
     } else if (!a.empty() && a[0] == '-') {
@@ -118,6 +130,10 @@ int run(const std::vector<std::string>& args) {
   if (cloud_path.empty()) throw UsageError("no cloud given");
   if (fit_table && !pose_path.empty())
     throw UsageError("--fit-table and a camera pose file exclude each other");
+  if (sensor && no_sensor)
+    throw UsageError("--sensor-origin and --no-sensor-origin exclude each other");
+  if (!sensor && !no_sensor && (fit_table || !pose_path.empty()))
+    sensor = Eigen::Vector3f::Zero();  // a camera-frame cloud
 
   if (profile == "full") p = DetectorParameters::full();
   p.top_k = top_k;
@@ -137,7 +153,9 @@ int run(const std::vector<std::string>& args) {
     p.table_from_input = loadCameraPose(pose_path);
   }
 
-  const pcl::PointCloud<pcl::PointXYZ> cloud = loadCloud(cloud_path);
+  p.use_sensor_origin = sensor.has_value();
+  pcl::PointCloud<pcl::PointXYZ> cloud = loadCloud(cloud_path);
+  if (sensor) cloud.sensor_origin_ = Eigen::Vector4f(sensor->x(), sensor->y(), sensor->z(), 0.0f);
   std::unique_ptr<GraspDetector> detector;
   try {
     detector = std::make_unique<GraspDetector>(GraspDetector::fromModelDir(model_dir, p));
@@ -154,7 +172,7 @@ int run(const std::vector<std::string>& args) {
     std::cerr << "haf_detect: no grasp found (" << toString(result.status);
     if (result.grasps_unreachable > 0)
       std::cerr << "; " << result.grasps_unreachable
-                << " left out: the fingers cannot reach down, --min-reach";
+                << " left out: the fingers cannot reach down or are not seen, --min-reach";
     std::cerr << ")\n";
     return kNoGrasp;
   }
@@ -185,6 +203,8 @@ int main(int argc, char** argv) {
         return kOutsideSearchArea;
       case DetectionError::Code::kTableNotFound:
         return kNoTable;
+      case DetectionError::Code::kBadSensorOrigin:
+        return kCorruptCloud;
     }
     return kInternal;
   } catch (const std::exception& e) {

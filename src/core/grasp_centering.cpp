@@ -32,6 +32,10 @@ const char* toString(FingerOutcome o) {
       return "off";
     case FingerOutcome::kBlocked:
       return "blocked";
+    case FingerOutcome::kUnseen:
+      return "unseen";
+    case FingerOutcome::kSteep:
+      return "steep";
   }
   return "unknown";
 }
@@ -45,6 +49,10 @@ struct ClosingBins {
   std::vector<float> rise;  ///< [m] highest point above the centre (-inf: none)
   float level = 0.005f;     ///< [m] a bin is occupied if it has a point at most this far below
   int bin(double u) const { return static_cast<int>(std::floor((u - lo) / res)); }
+  /// Above the table near the centre (|u| < finger_width / 2), on each side of the closing
+  /// line: the points' count and summed rise (across the band: v < 0, v >= 0).
+  int n_side[2] = {0, 0};
+  double rise_side[2] = {0.0, 0.0};
   bool at(int j) const {
     return j >= 0 && j < static_cast<int>(rise.size()) &&
            rise[static_cast<std::size_t>(j)] >= -level;
@@ -86,7 +94,7 @@ struct ClosingBins {
 
 /// The raised points within the band around the closing line, binned along it.
 ClosingBins binBand(const std::vector<Eigen::Vector3f>& points, const Grasp& g, double range,
-                    const CenteringParameters& p) {
+                    double height, const CenteringParameters& p) {
   const Eigen::Vector3d x = g.closing.normalized(), a = g.approach.normalized();
   const Eigen::Vector3d y = a.cross(x);
   ClosingBins b;
@@ -99,13 +107,19 @@ ClosingBins binBand(const std::vector<Eigen::Vector3f>& points, const Grasp& g, 
   const Eigen::Vector3f c = g.center.cast<float>();
   const float band = static_cast<float>(0.5 * p.finger_width);
   const float reach = static_cast<float>(half * b.res);
+  const float table = static_cast<float>(p.table_margin - height);
   for (const Eigen::Vector3f& pt : points) {
     const Eigen::Vector3f d = pt - c;
-    const float u = d.dot(xf);
-    if (std::abs(u) >= reach || std::abs(d.dot(yf)) > band) continue;
+    const float u = d.dot(xf), v = d.dot(yf);
+    if (std::abs(u) >= reach || std::abs(v) > band) continue;
     const float rise = -d.dot(af);
     const auto j = static_cast<std::size_t>(b.bin(u));
     b.rise[j] = std::max(b.rise[j], rise);
+    if (std::abs(u) < band && rise > table) {
+      const int side = v >= 0.0f ? 1 : 0;
+      ++b.n_side[side];
+      b.rise_side[side] += rise;
+    }
   }
   return b;
 }
@@ -160,21 +174,82 @@ FingerCheck fingersOn(const ClosingBins& b, double shift, const Grasp& grasp, do
       std::max(b.maxRise(b.bin(l - t), b.bin(l - eps)), b.maxRise(b.bin(h), b.bin(h + t - eps)));
   r.reach = -static_cast<double>(hi);
   r.outcome = r.reach < r.required ? FingerOutcome::kBlocked : FingerOutcome::kClear;
+  // The band's halves [-w/2, 0) and [0, w/2] across the line (w = finger_width): their
+  // centroids are w/2 apart.
+  constexpr int kMinSide = 3;
+  if (b.n_side[0] >= kMinSide && b.n_side[1] >= kMinSide) {
+    const double mean0 = b.rise_side[0] / b.n_side[0], mean1 = b.rise_side[1] / b.n_side[1];
+    r.cross_slope = std::abs(mean1 - mean0) / (0.5 * p.finger_width);
+    if (r.outcome == FingerOutcome::kClear && p.max_cross_slope > 0.0 &&
+        r.cross_slope > p.max_cross_slope)
+      r.outcome = FingerOutcome::kSteep;
+  }
   return r;
+}
+
+/// The deepest (along the approach, below the centre) that the segment from @p s to @p p, both
+/// in the grasp frame (x closing, y across, z approach), is inside the prism u in [u0, u1),
+/// |y| <= band (-inf if it misses it).
+float deepestInside(const Eigen::Vector3f& s, const Eigen::Vector3f& p, float u0, float u1,
+                    float band) {
+  const Eigen::Vector3f d = p - s;
+  float t0 = 0.0f, t1 = 1.0f;
+  const auto clip = [&](float start, float delta, float lo, float hi) {
+    if (std::abs(delta) < 1e-12f) return start >= lo && start <= hi;
+    float a = (lo - start) / delta, b = (hi - start) / delta;
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    return t0 <= t1;
+  };
+  if (!clip(s.x(), d.x(), u0, u1) || !clip(s.y(), d.y(), -band, band))
+    return -std::numeric_limits<float>::infinity();
+  return std::max(s.z() + t0 * d.z(), s.z() + t1 * d.z());
+}
+
+/// How deep the sensor sees into each finger zone of @p grasp (its centre already shifted):
+/// the smaller of the two zones' deepest line of sight, stopping once both see @p required.
+double seenDepth(const std::vector<Eigen::Vector3f>& points, const Eigen::Vector3f& sensor,
+                 const Grasp& grasp, double required, const CenteringParameters& p) {
+  const Eigen::Vector3f x = grasp.closing.normalized().cast<float>(),
+                        a = grasp.approach.normalized().cast<float>();
+  Eigen::Matrix3f to_grasp;
+  to_grasp.row(0) = x;
+  to_grasp.row(1) = a.cross(x);
+  to_grasp.row(2) = a;
+  const Eigen::Vector3f c = grasp.center.cast<float>();
+  const Eigen::Vector3f s = to_grasp * (sensor - c);
+  const float h = static_cast<float>(0.5 * grasp.opening_width),
+              t = static_cast<float>(p.finger_thickness),
+              band = static_cast<float>(0.5 * p.finger_width), need = static_cast<float>(required);
+  float left = -std::numeric_limits<float>::infinity(), right = left;
+  for (const Eigen::Vector3f& pt : points) {
+    const Eigen::Vector3f q = to_grasp * (pt - c);
+    if (left < need) left = std::max(left, deepestInside(s, q, -h - t, -h, band));
+    if (right < need) right = std::max(right, deepestInside(s, q, h, h + t, band));
+    if (left >= need && right >= need) break;
+  }
+  return static_cast<double>(std::min(left, right));
 }
 
 }  // namespace
 
 GraspFit centerAndCheck(const std::vector<Eigen::Vector3f>& points, Grasp& grasp, double height,
-                        const CenteringParameters& p) {
+                        const CenteringParameters& p,
+                        const std::optional<Eigen::Vector3f>& sensor) {
   GraspFit fit;
   const bool centre = p.max_shift > 0.0, check = p.min_reach > 0.0;
   if (!centre && !check) return fit;
   const double range =
       0.5 * grasp.opening_width + (centre ? p.max_shift : 0.0) + p.finger_thickness;
-  const ClosingBins b = binBand(points, grasp, range + p.resolution, p);
+  const ClosingBins b = binBand(points, grasp, range + p.resolution, height, p);
   if (centre) fit.centering = centreOn(b, grasp, p);
   if (check) fit.fingers = fingersOn(b, fit.centering.shift, grasp, height, p);
+  if (check && sensor && fit.fingers.outcome == FingerOutcome::kClear) {
+    const double need = std::min(p.min_seen, fit.fingers.required);
+    fit.fingers.seen = seenDepth(points, *sensor, grasp, need, p);
+    if (fit.fingers.seen < need) fit.fingers.outcome = FingerOutcome::kUnseen;
+  }
   return fit;
 }
 
@@ -186,11 +261,12 @@ CenteringResult centerGrasp(const std::vector<Eigen::Vector3f>& points, Grasp& g
 }
 
 FingerCheck checkFingers(const std::vector<Eigen::Vector3f>& points, const Grasp& grasp,
-                         double height, const CenteringParameters& p) {
+                         double height, const CenteringParameters& p,
+                         const std::optional<Eigen::Vector3f>& sensor) {
   CenteringParameters check_only = p;
   check_only.max_shift = 0.0;
   Grasp unchanged = grasp;
-  return centerAndCheck(points, unchanged, height, check_only).fingers;
+  return centerAndCheck(points, unchanged, height, check_only, sensor).fingers;
 }
 
 }  // namespace haf_grasp

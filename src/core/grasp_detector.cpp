@@ -7,6 +7,7 @@
 #include <condition_variable>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 namespace haf_grasp {
@@ -292,6 +293,9 @@ void DetectorParameters::validate() const {
       bad("centering.finger_thickness and clearance must be >= 0 m");
   for (double v : {cp.min_reach, cp.table_margin})
     if (!(v >= 0.0 && std::isfinite(v))) bad("centering.min_reach and table_margin must be >= 0 m");
+  if (!(cp.min_seen >= 0.0 && std::isfinite(cp.min_seen))) bad("centering.min_seen must be >= 0 m");
+  if (!(cp.max_cross_slope >= 0.0 && std::isfinite(cp.max_cross_slope)))
+    bad("centering.max_cross_slope must be >= 0");
   if (threads < 0) bad("threads must be >= 0");
   if (table_from_input_set) {
     const Eigen::Matrix3d r = table_from_input.linear();
@@ -305,6 +309,7 @@ struct GraspDetector::Prepared {
   Eigen::Isometry3d table_from_input = Eigen::Isometry3d::Identity();
   std::vector<Eigen::Vector3f> points;  // table frame, cropped around the search area
   SearchArea area;
+  std::optional<Eigen::Vector3f> sensor;  // table frame (sensor_origin_set)
 };
 
 GraspDetector::GraspDetector(FeatureSet features, std::shared_ptr<const Classifier> classifier,
@@ -452,6 +457,12 @@ GraspDetector::Prepared GraspDetector::prepare(const pcl::PointCloud<pcl::PointX
             std::to_string(prep.area.center.y()) + ", size " + std::to_string(prep.area.size.x()) +
             " x " + std::to_string(prep.area.size.y()) + " m in the table frame)");
   prep.area.zmax = zmax;
+  if (params_.use_sensor_origin) {
+    const Eigen::Vector3d origin = cloud.sensor_origin_.head<3>().cast<double>();
+    if (!origin.allFinite())
+      throw DetectionError(Code::kBadSensorOrigin, "the cloud's sensor origin is not finite");
+    prep.sensor = (prep.table_from_input * origin).cast<float>();
+  }
   return prep;
 }
 
@@ -627,8 +638,9 @@ DetectionResult GraspDetector::detect(const pcl::PointCloud<pcl::PointXYZ>& clou
   for (std::size_t k = 0;
        k < all.size() && result.grasps.size() < static_cast<std::size_t>(params_.top_k); ++k) {
     Grasp centred = *all[k].g;
-    if (centerAndCheck(prep.points, centred, centred.center.z(), cp).fingers.outcome ==
-        FingerOutcome::kBlocked) {
+    const FingerOutcome fingers =
+        centerAndCheck(prep.points, centred, centred.center.z(), cp, prep.sensor).fingers.outcome;
+    if (fingers != FingerOutcome::kClear && fingers != FingerOutcome::kOff) {
       ++result.grasps_unreachable;
       continue;
     }

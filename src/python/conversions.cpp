@@ -49,6 +49,8 @@ const char* codeName(DetectionError::Code c) {
       return "no_points_in_search_area";
     case DetectionError::Code::kTableNotFound:
       return "table_not_found";
+    case DetectionError::Code::kBadSensorOrigin:
+      return "bad_sensor_origin";
   }
   return "unknown";
 }

@@ -120,6 +120,7 @@ RoundRecord runRound(const RoundScene& start, const GraspMethod& method, const G
   view.world_T_camera = rec.camera;
   view.width = sensor.intrinsics().width;
   view.height = sensor.intrinsics().height * params.views;
+  view.views = params.views;
   view.search_half =
       params.scene.type == SceneType::kBasket ? params.scene.workspace_half + 0.01 : 0.3;
   TaskLimits limits;

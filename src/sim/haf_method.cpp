@@ -8,7 +8,8 @@ namespace haf_grasp {
 namespace sim {
 
 HafMethod::HafMethod(const std::string& model_dir, std::string name, const std::string& profile,
-                     double max_opening, const CenteringParameters& centering)
+                     double max_opening, const CenteringParameters& centering,
+                     bool use_sensor_origin)
     : name_(std::move(name)) {
   if (profile != "top" && profile != "full")
     throw std::invalid_argument("HafMethod: unknown profile '" + profile + "' (top, full)");
@@ -18,7 +19,10 @@ HafMethod::HafMethod(const std::string& model_dir, std::string name, const std::
   params.threads = 1;
   params.centering = centering;
   if (max_opening > 0.0) params.max_opening_width = max_opening;
-  detector_ = std::make_unique<GraspDetector>(GraspDetector::fromModelDir(model_dir, params));
+  const DetectorModels models = DetectorModels::load(model_dir, params.use_prefilter);
+  fused_detector_ = std::make_unique<GraspDetector>(models, params);
+  params.use_sensor_origin = use_sensor_origin;  // one view: the camera is the sensor
+  detector_ = std::make_unique<GraspDetector>(models, params);
 }
 
 HafMethod::~HafMethod() = default;
@@ -26,6 +30,9 @@ HafMethod::~HafMethod() = default;
 Proposal HafMethod::propose(const View& view, Rng&) const {
   Proposal out;
   pcl::PointCloud<pcl::PointXYZ> cloud;
+  const Eigen::Vector3d eye = view.world_T_camera.translation();
+  cloud.sensor_origin_ = Eigen::Vector4f(static_cast<float>(eye.x()), static_cast<float>(eye.y()),
+                                         static_cast<float>(eye.z()), 0.0f);
   for (const auto& p : view.cloud) {
     if (!p.allFinite()) continue;
     const Eigen::Vector3d w = view.world_T_camera * p.cast<double>();
@@ -34,7 +41,7 @@ Proposal HafMethod::propose(const View& view, Rng&) const {
                                   static_cast<float>(w.z())));
   }
   try {
-    out.grasps = detector_->detect(cloud).grasps;
+    out.grasps = (view.views == 1 ? *detector_ : *fused_detector_).detect(cloud).grasps;
   } catch (const DetectionError&) {
     // Nothing usable to grasp in this view: the protocol's "no grasp found".
   } catch (const std::exception& e) {

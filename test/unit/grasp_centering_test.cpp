@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <vector>
 
 using namespace haf_grasp;
@@ -265,4 +266,93 @@ TEST(FingerReach, OnePassEqualsCentringThenChecking) {
   EXPECT_EQ(none.centering.outcome, CenteringOutcome::kOff);
   EXPECT_EQ(none.fingers.outcome, FingerOutcome::kOff);
   EXPECT_DOUBLE_EQ(o.center.x(), -0.01);
+}
+
+namespace {
+
+// A 4 cm block (x in [-2, 2) cm, |y| < 1.5 cm, 5 cm high) on a table sampled every 2.5 mm over
+// x in [-0.3, 0.4], |y| < 0.1, seen from a sensor at (sx, 0, sz): only the table points whose
+// line of sight clears the block are kept (a pinhole shadow), and the block's top.
+std::vector<Eigen::Vector3f> blockSeenFrom(float sx, float sz) {
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = -120; i < 160; ++i)
+    for (int j = -40; j < 40; ++j) {
+      const float x = 0.00125f + 0.0025f * i, y = 0.00125f + 0.0025f * j;
+      if (x >= -0.02f && x < 0.02f && std::abs(y) < 0.015f) {
+        pts.emplace_back(x, y, 0.05f);
+        continue;
+      }
+      // The ray from the sensor to (x, y, 0) over the block's far edge x = 0.02: its height
+      // there is sz (x - 0.02) / (x - sx); it is hidden if that is under the top and it
+      // crosses the block's y extent there.
+      const float t = (0.02f - sx) / (x - sx);  // ray parameter at x = 0.02
+      const bool behind = x > 0.02f && std::abs(t * y) < 0.015f && sz * (1.0f - t) < 0.05f;
+      if (!behind) pts.emplace_back(x, y, 0.0f);
+    }
+  return pts;
+}
+
+}  // namespace
+
+// The right finger's zone (x in [4, 5) cm) lies in the block's shadow: it holds no point, so
+// without a sensor it is free. A sensor at (-1, 0, 0.25) m (14 deg up) sees the table again
+// only from x = 0.275 m (0.25 (x - 0.02) / (x + 1) >= 0.05); the line of sight to there
+// crosses the zone's far face (x = 5 cm) at 0.25 (0.275 - 0.05) / 1.275 = 4.41 cm, 5.9 mm
+// below the grasp centre (5.7 mm to the first sample, x = 0.27625): less than min_seen
+// (1.5 cm), so the zone is unseen. From (-0.3, 0, 0.3) m (45 deg) the table shows from
+// x = 0.084 m: that line of sight crosses the far face at 0.3 (0.084 - 0.05) / 0.384 =
+// 2.66 cm, 2.34 cm below the centre (2.2 cm to the first sample): clear.
+TEST(SeenFingerZones, AZoneInTheObjectsShadowMustBeSeenIntoFromTheSensor) {
+  const CenteringParameters p;
+  const Grasp g = graspAt(0.0, 0.05);
+  const auto low = blockSeenFrom(-1.0f, 0.25f);
+  const FingerCheck free = checkFingers(low, g, 0.05, p);
+  EXPECT_EQ(free.outcome, FingerOutcome::kClear);
+  EXPECT_EQ(free.seen, std::numeric_limits<double>::infinity());
+  const FingerCheck hidden = checkFingers(low, g, 0.05, p, Eigen::Vector3f(-1.0f, 0.0f, 0.25f));
+  EXPECT_EQ(hidden.outcome, FingerOutcome::kUnseen);
+  EXPECT_NEAR(hidden.seen, 0.0059, 0.0006);  // the first table sample beyond x = 0.275 m
+  const auto high = blockSeenFrom(-0.3f, 0.3f);
+  const FingerCheck seen = checkFingers(high, g, 0.05, p, Eigen::Vector3f(-0.3f, 0.0f, 0.3f));
+  EXPECT_EQ(seen.outcome, FingerOutcome::kClear);
+  EXPECT_GE(seen.seen, p.min_seen);  // the search stops once both zones are seen that deep
+  // Requiring less than the 5.9 mm that is seen makes the low view clear too.
+  CenteringParameters shallow = p;
+  shallow.min_seen = 0.005;
+  EXPECT_EQ(checkFingers(low, g, 0.05, shallow, Eigen::Vector3f(-1.0f, 0.0f, 0.25f)).outcome,
+            FingerOutcome::kClear);
+  // A blocked grasp stays blocked (the depth is checked first) and is not looked into.
+  const FingerCheck dome = checkFingers(blocksOnTable({{-0.06f, 0.06f, 0.04f}}), graspAt(0.0, 0.05),
+                                        0.05, p, Eigen::Vector3f(-1.0f, 0.0f, 0.25f));
+  EXPECT_EQ(dome.outcome, FingerOutcome::kBlocked);
+  EXPECT_EQ(dome.seen, std::numeric_limits<double>::infinity());
+}
+
+// A roof over the 4 cm block: its top rises along y (across the closing line) as
+// 0.05 + k y. The band's halves (|y| < 1 cm) have mean heights 0.05 -+ k 5 mm, their
+// centroids 1 cm apart: the measured slope is k. k = 1.5 (56 deg) is steeper than
+// max_cross_slope (1, 45 deg): a ball's flank; k = 0.5 is held. 0 = off.
+TEST(SteepGraspSurface, ASurfaceSlopingAcrossTheClosingLineIsLeftOut) {
+  auto roof = [](float k) {
+    std::vector<Eigen::Vector3f> pts;
+    for (int i = -60; i < 60; ++i)
+      for (int j = -60; j < 60; ++j) {
+        const float x = 0.00125f + 0.0025f * i, y = 0.00125f + 0.0025f * j;
+        const bool on = x >= -0.02f && x < 0.02f && std::abs(y) < 0.015f;
+        pts.emplace_back(x, y, on ? 0.05f + k * y : 0.0f);
+      }
+    return pts;
+  };
+  const CenteringParameters p;
+  const FingerCheck steep = checkFingers(roof(1.5f), graspAt(0.0, 0.05), 0.05, p);
+  EXPECT_EQ(steep.outcome, FingerOutcome::kSteep);
+  EXPECT_NEAR(steep.cross_slope, 1.5, 1e-4);
+  const FingerCheck gentle = checkFingers(roof(0.5f), graspAt(0.0, 0.05), 0.05, p);
+  EXPECT_EQ(gentle.outcome, FingerOutcome::kClear);
+  EXPECT_NEAR(gentle.cross_slope, 0.5, 1e-4);
+  // A flat top: 0; the table beside the block is not the grasped surface.
+  EXPECT_NEAR(checkFingers(roof(0.0f), graspAt(0.0, 0.05), 0.05, p).cross_slope, 0.0, 1e-6);
+  CenteringParameters off = p;
+  off.max_cross_slope = 0.0;
+  EXPECT_EQ(checkFingers(roof(1.5f), graspAt(0.0, 0.05), 0.05, off).outcome, FingerOutcome::kClear);
 }

@@ -638,6 +638,12 @@ TEST(GraspDetector, BadCenteringParametersAreNamed) {
   c = CenteringParameters();
   c.table_margin = NAN;
   EXPECT_EQ("centering.min_reach and table_margin must be >= 0 m", message(c));
+  c = CenteringParameters();
+  c.min_seen = -0.001;
+  EXPECT_EQ("centering.min_seen must be >= 0 m", message(c));
+  c = CenteringParameters();
+  c.max_cross_slope = NAN;
+  EXPECT_EQ("centering.max_cross_slope must be >= 0", message(c));
 }
 
 // A ball 14 cm across (centre 7 cm above the table), seen from above: wider than the 10 cm
@@ -672,4 +678,53 @@ TEST(GraspDetector, GraspsWhoseFingersCannotReachDownAreLeftOut) {
   const DetectionResult on = detector().detect(cloud);
   EXPECT_GT(on.grasps_unreachable, 0);
   EXPECT_EQ(0, blocked(on));
+}
+
+// A 4 x 3 cm block, 5 cm high, seen from a sensor 1 m away at 25 cm height (14 deg): behind
+// it (+x) the table is hidden up to x = 0.275 m. Without the sensor's position some returned
+// grasps close along x with a finger in that shadow, taken for free space; with it
+// (use_sensor_origin, the cloud's sensor_origin_) none has a zone the sensor does not see
+// into, those left out are counted, and grasps closing across the block remain.
+TEST(GraspDetector, WithTheSensorOriginHiddenFingerZonesAreLeftOut) {
+  const Eigen::Vector3f sensor(-1.0f, 0.0f, 0.25f);
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  std::vector<Eigen::Vector3f> points;
+  for (float x = -0.2f; x < 0.35f; x += 0.0025f)
+    for (float y = -0.15f; y < 0.15f; y += 0.0025f) {
+      const bool top = x >= -0.02f && x < 0.02f && std::abs(y) < 0.015f;
+      const float t = (0.02f - sensor.x()) / (x - sensor.x());  // the ray at the far edge
+      const bool hidden =
+          !top && x >= 0.02f && std::abs(t * y) < 0.015f && sensor.z() * (1.0f - t) < 0.05f;
+      if (hidden) continue;
+      points.emplace_back(x, y, top ? 0.05f : 0.0f);
+      cloud.push_back(pcl::PointXYZ(x, y, top ? 0.05f : 0.0f));
+    }
+  cloud.width = static_cast<std::uint32_t>(cloud.size());
+  cloud.height = 1;
+  DetectorParameters p = DetectorParameters::top();
+  p.max_opening_width = 0.08;
+  auto unseen = [&](const DetectionResult& res) {
+    int n = 0;
+    for (const Grasp& g : res.grasps)
+      n += checkFingers(points, g, g.center.z(), p.centering, sensor).outcome ==
+           FingerOutcome::kUnseen;
+    return n;
+  };
+  const DetectionResult free = detector(p).detect(cloud);
+  ASSERT_FALSE(free.grasps.empty());
+  EXPECT_GT(unseen(free), 0);
+  p.use_sensor_origin = true;
+  cloud.sensor_origin_ = Eigen::Vector4f(sensor.x(), sensor.y(), sensor.z(), 0.0f);
+  const DetectionResult seen = detector(p).detect(cloud);
+  ASSERT_FALSE(seen.grasps.empty());
+  EXPECT_EQ(0, unseen(seen));
+  EXPECT_GT(seen.grasps_unreachable, free.grasps_unreachable);
+  // A sensor origin that is not a position is bad input, not a grasp.
+  cloud.sensor_origin_.x() = std::numeric_limits<float>::quiet_NaN();
+  try {
+    detector(p).detect(cloud);
+    FAIL() << "no error";
+  } catch (const DetectionError& e) {
+    EXPECT_EQ(e.code(), DetectionError::Code::kBadSensorOrigin);
+  }
 }

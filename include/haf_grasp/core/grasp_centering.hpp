@@ -10,6 +10,9 @@
 
 #include <Eigen/Core>
 
+#include <limits>
+
+#include <optional>
 #include <vector>
 
 namespace haf_grasp {
@@ -28,6 +31,15 @@ struct CenteringParameters {
   double min_reach = 0.03;
   /// [m] reaching the table means reaching this close to it (the sensor's noise)
   double table_margin = 0.005;
+  /// [m] with a sensor position, each finger zone must be seen this far below the centre (or
+  /// to the required depth, if nearer): an empty zone the sensor cannot see into is hidden,
+  /// not free. Half of min_reach: requiring all of it also drops rim grasps whose inner
+  /// finger goes into a cup behind its near wall (README, "Seen finger zones")
+  double min_seen = 0.015;
+  /// rise over run: the grasped surface must not slope across the closing line steeper than
+  /// this (45 deg; a ball's flank, where the fingers squeeze it out sideways): measured
+  /// between the two halves of the band near the centre (checkFingers()); 0 = off
+  double max_cross_slope = 1.0;
 };
 
 enum class CenteringOutcome {
@@ -60,6 +72,8 @@ enum class FingerOutcome {
   kClear,    ///< the fingers reach down far enough
   kOff,      ///< min_reach = 0
   kBlocked,  ///< a finger lands on something before it reaches the required depth
+  kUnseen,   ///< nothing is in the way, but the sensor does not see that deep into a zone
+  kSteep,    ///< the grasped surface slopes across the closing line (max_cross_slope)
 };
 const char* toString(FingerOutcome o);
 
@@ -67,6 +81,12 @@ struct FingerCheck {
   FingerOutcome outcome = FingerOutcome::kOff;
   double required = 0.0;  ///< [m] min(min_reach, height - table_margin), >= 0
   double reach = 0.0;     ///< [m] how far below the centre the open fingers get (+inf: free)
+  /// [m] how far below the centre the sensor sees into both zones: the deepest any line of
+  /// sight (sensor to a point) is inside a zone, the smaller of the two zones' (+inf: no
+  /// sensor given; looked at only for a clear grasp, and only until min_seen is seen)
+  double seen = std::numeric_limits<double>::infinity();
+  /// rise over run of the grasped surface across the closing line, >= 0 (0: not measured)
+  double cross_slope = 0.0;
 };
 
 /// Whether @p grasp's open fingers can go far enough down, @p height [m] being its centre's
@@ -75,8 +95,17 @@ struct FingerCheck {
 /// from each open finger's inner face to its outer one) must hold no point above that depth.
 /// An object wider than the opening (a ball's cap between the fingers) or a neighbour as high
 /// as the grasped top fails it: the fingers would stop high and pinch the top, which slips.
+/// The grasped surface must not slope across the closing line steeper than max_cross_slope
+/// (the mean heights of the band's two halves within finger_width / 2 of the centre, above
+/// the table): kSteep otherwise.
+/// With the @p sensor position (same frame) an empty zone is not taken for free space: each
+/// zone must be seen, down to min(min_seen, required), by a line of sight from the sensor to
+/// a point (passing through it or ending in it), or the check is kUnseen. The far side of an
+/// object wider than the opening (a ball) is hidden by the object; the zone behind a low
+/// neighbour is seen over it, the zone behind a high one is not.
 FingerCheck checkFingers(const std::vector<Eigen::Vector3f>& points, const Grasp& grasp,
-                         double height, const CenteringParameters& params);
+                         double height, const CenteringParameters& params,
+                         const std::optional<Eigen::Vector3f>& sensor = std::nullopt);
 
 struct GraspFit {
   CenteringResult centering;
@@ -86,6 +115,7 @@ struct GraspFit {
 /// centerGrasp() then checkFingers() on the centred grasp, from one pass over @p points (the
 /// detector's per-grasp cost): the same outcomes, up to where the 5 mm bins fall.
 GraspFit centerAndCheck(const std::vector<Eigen::Vector3f>& points, Grasp& grasp, double height,
-                        const CenteringParameters& params);
+                        const CenteringParameters& params,
+                        const std::optional<Eigen::Vector3f>& sensor = std::nullopt);
 
 }  // namespace haf_grasp

@@ -31,7 +31,13 @@ namespace haf_grasp {
 /// Bad input that makes detection impossible (as opposed to "no grasp found").
 class DetectionError : public std::runtime_error {
  public:
-  enum class Code { kEmptyCloud, kNoFinitePoints, kNoPointsInSearchArea, kTableNotFound };
+  enum class Code {
+    kEmptyCloud,
+    kNoFinitePoints,
+    kNoPointsInSearchArea,
+    kTableNotFound,
+    kBadSensorOrigin,  ///< use_sensor_origin and the cloud's sensor_origin_ is not finite
+  };
   DetectionError(Code code, const std::string& what) : std::runtime_error(what), code_(code) {}
   Code code() const { return code_; }
 
@@ -69,6 +75,12 @@ struct DetectorParameters {
   /// and grasps whose open fingers cannot reach centering.min_reach down are left out, the next
   /// ranked ones taking their place (checkFingers(); min_reach = 0: off).
   CenteringParameters centering;
+  /// The cloud's sensor_origin_ (PCL's field; a PCD file's VIEWPOINT; zero for a cloud in the
+  /// camera's frame) is the sensor's position [m, input frame]: a returned grasp's finger
+  /// zones must then be seen down to the required depth, not only be empty (checkFingers()
+  /// with a sensor). false = empty zones are free (clouds fused from several views, or whose
+  /// origin is not the sensor's).
+  bool use_sensor_origin = false;
   bool fit_table = false;  ///< estimate the table plane (input is a camera frame)
   /// A known input -> table transform (e.g. tf, or a camera pose in a z-up world with the table
   /// at z = 0); used when table_from_input_set and not fit_table.

@@ -20,6 +20,7 @@ struct View {
   std::vector<Eigen::Vector3f> cloud;  ///< organised, camera frame, NaN = missing
   int width = 0, height = 0;
   Eigen::Isometry3d world_T_camera = Eigen::Isometry3d::Identity();
+  int views = 1;             ///< camera images fused into cloud (> 1: no single sensor position)
   std::string pcd_path;      ///< the same cloud on disk (written only if a method needs files)
   std::string pose_path;     ///< camera pose file (cameraPoseJson)
   double search_half = 0.3;  ///< [m] grasps are searched in [-h, h]^2 of the table (world x, y)

@@ -21,18 +21,22 @@ class HafMethod : public GraspMethod {
   /// @p max_opening [m] is the judged gripper's full opening (the detector's
   /// max_opening_width: a width fraction f opens to f x max_opening, eq. 7); 0 keeps the
   /// detector's default. @p centering: the detector's grasp centring (its defaults).
+  /// @p use_sensor_origin: on a one-view cloud the camera's position is the sensor's, so
+  /// finger zones must be seen (DetectorParameters::use_sensor_origin); fused views never.
   /// @throw std::runtime_error naming the model file and the problem; std::invalid_argument
   ///        for an unknown profile or a negative opening.
   explicit HafMethod(const std::string& model_dir, std::string name = "haf",
                      const std::string& profile = "top", double max_opening = 0.0,
-                     const CenteringParameters& centering = CenteringParameters());
+                     const CenteringParameters& centering = CenteringParameters(),
+                     bool use_sensor_origin = true);
   ~HafMethod() override;
   std::string name() const override { return name_; }
   /// The cloud is passed in the world (table) frame, z up, table at z = 0, NaNs removed.
   Proposal propose(const View& view, Rng& rng) const override;
 
  private:
-  std::unique_ptr<GraspDetector> detector_;
+  std::unique_ptr<GraspDetector> detector_;        // one view
+  std::unique_ptr<GraspDetector> fused_detector_;  // views fused: no sensor position
   std::string name_;
 };
 

@@ -40,6 +40,8 @@ const char* kUsage =
     "[--center-drop M (default 0.005)]\n"
     "                 [--min-reach M (haf methods: the open fingers must reach this far below "
     "the grasp centre, m, default 0.03; 0 = off)]\n"
+    "                 [--no-sensor-origin (haf methods: empty finger zones count as free, not "
+    "only zones the camera sees)]\n"
     "                 [--gripper YAML (default config/grippers/generic_8cm.yaml)]\n"
     "                 [--views 1|2 (default 1)] [--camera side|head (default side)] "
     "[--max-failures N (default 2)]\n"
@@ -93,7 +95,7 @@ Args parse(int argc, char** argv, int first) {
     std::string k = argv[i];
     if (k.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + k + "'");
     k = k.substr(2);
-    if (k == "no-noise" || k == "keep-views") {
+    if (k == "no-noise" || k == "keep-views" || k == "no-sensor-origin") {
       a.flags[k] = true;
       continue;
     }
@@ -286,7 +288,8 @@ int cmdBench(const Args& a) {
       try {
         methods.push_back(std::make_shared<HafMethod>(
             a.get("model", std::string(HAF_SOURCE_DIR) + "/data/model"), m,
-            m == "haf-full" ? "full" : "top", judge.gripper().max_opening, centering));
+            m == "haf-full" ? "full" : "top", judge.gripper().max_opening, centering,
+            a.flags.count("no-sensor-origin") == 0));
       } catch (const std::exception& e) {
         throw SimError(SimErrorCode::kDetector,
                        std::string("cannot load the HAF model: ") + e.what());
