@@ -112,6 +112,7 @@ int run(const std::vector<std::string>& args) {
     } else if (a == "--sensor-origin") {
       Eigen::Vector3f s;
       for (int k = 0; k < 3; ++k) s[k] = static_cast<float>(number(a, value()));
+      if (!s.allFinite()) throw UsageError("--sensor-origin must be finite");
       sensor = s;
     } else if (a == "--no-sensor-origin") {
       no_sensor = true;

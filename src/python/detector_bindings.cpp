@@ -153,12 +153,18 @@ class Detector {
   }
 
   DetectionResult detect(const py::handle& points, const py::object& png,
-                         const py::kwargs& kw) const {
-    const pcl::PointCloud<pcl::PointXYZ> cloud = cloudFromArray(points, "points");
+                         const py::object& sensor_origin, const py::kwargs& kw) const {
+    pcl::PointCloud<pcl::PointXYZ> cloud = cloudFromArray(points, "points");
     std::shared_ptr<const GraspDetector> det = detector_;
-    if (!kw.empty()) {
+    if (!kw.empty() || !sensor_origin.is_none()) {
       DetectorParameters p = params_;
       applyDetectorParameters(p, kw, true);
+      if (!sensor_origin.is_none()) {  // the sensor's position in the input frame
+        const Eigen::Vector3d o = vectorFromArray(sensor_origin, 3, "sensor_origin");
+        cloud.sensor_origin_ = Eigen::Vector4f(static_cast<float>(o.x()), static_cast<float>(o.y()),
+                                               static_cast<float>(o.z()), 0.0f);
+        p.use_sensor_origin = true;
+      }
       det = std::make_shared<const GraspDetector>(models_, p);
     }
     const std::string png_path = png.is_none() ? std::string() : pathString(png);
@@ -289,11 +295,14 @@ void bindDetector(py::module_& m) {
            py::arg("model_dir") = std::string(HAF_GRASP_DEFAULT_MODEL_DIR),
            py::arg("profile") = "top")
       .def("detect", &Detector::detect, py::arg("points"), py::kw_only(),
-           py::arg("png") = py::none(),
-           "detect(points, *, png=None, **parameters) -> DetectionResult\n\n"
+           py::arg("png") = py::none(), py::arg("sensor_origin") = py::none(),
+           "detect(points, *, png=None, sensor_origin=None, **parameters) -> DetectionResult\n\n"
            "points: (N, 3) float32/float64 x, y, z [m] (NaN rows ignored), z up with the table at "
            "z = 0 unless fit_table or table_from_input say otherwise. Keyword parameters override "
-           "the Detector's for this call. png: also write haf_detect's picture there. The GIL is "
+           "the Detector's for this call. png: also write haf_detect's picture there. "
+           "sensor_origin: "
+           "(x, y, z) [m] of the sensor in the input frame (a camera-frame cloud: (0, 0, 0)); "
+           "then finger zones must be seen from it (README, Seen finger zones). The GIL is "
            "released during the search. Raises ValueError for a bad array, DetectionError (a "
            "ValueError) for unusable input.")
       .def_property_readonly("parameters", &Detector::parameters)

@@ -49,6 +49,7 @@ GraspServerConfig toConfig(const ServerParameters& p) {
   c.center_max_shift = p.center_max_shift;
   c.center_drop = p.center_drop;
   c.min_finger_reach = p.min_finger_reach;
+  c.sensor_at_cloud_origin = p.sensor_at_cloud_origin;
   c.max_opening_width = p.max_opening_width;
   c.threads = p.threads;
   c.model_dir = p.model_dir;
@@ -77,6 +78,7 @@ ServerParameters fromConfig(const GraspServerConfig& c, ServerParameters p) {
   p.center_max_shift = c.center_max_shift;
   p.center_drop = c.center_drop;
   p.min_finger_reach = c.min_finger_reach;
+  p.sensor_at_cloud_origin = c.sensor_at_cloud_origin;
   p.max_opening_width = c.max_opening_width;
   p.threads = c.threads;
   p.model_dir = c.model_dir;
@@ -303,7 +305,7 @@ pcl::PointCloud<pcl::PointXYZ> GraspServer::sceneCloud(const CalcGraspsGoal& goa
 
 GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
                                             const std::atomic<bool>* cancel,
-                                            const ProgressCallback& progress) {
+                                            const ProgressCallback& progress, bool sensor_frame) {
   Outcome out;
   ServerParameters sp;
   std::shared_ptr<const Model> model;
@@ -314,7 +316,7 @@ GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
   }
   CalcGraspsResult& r = out.result;
   try {
-    const DetectorParameters dp = detectorParameters(goal, sp);
+    DetectorParameters dp = detectorParameters(goal, sp);
     out.header.stamp = goal.cloud.header.stamp;
     out.header.frame_id = goal.fit_table
                               ? goal.cloud.header.frame_id
@@ -324,6 +326,12 @@ GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
     pcl::PointCloud<pcl::PointXYZ> cloud =
         sceneCloud(goal, out.header.frame_id, sp.tf_timeout, &out_from_cloud, &views);
     const std::string& cloud_frame = goal.cloud.header.frame_id;
+    // One camera-frame cloud: its origin, in the detector's input frame, is the sensor.
+    if (sensor_frame && sp.sensor_at_cloud_origin && views == 1) {
+      dp.use_sensor_origin = true;
+      const Eigen::Vector3f origin = out_from_cloud.translation().cast<float>();
+      cloud.sensor_origin_ = Eigen::Vector4f(origin.x(), origin.y(), origin.z(), 0.0f);
+    }
 
     auto detector = std::make_shared<GraspDetector>(model->models, dp);
     const auto start = std::chrono::steady_clock::now();
@@ -379,7 +387,8 @@ GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
     if (views > 1) s << ", " << views << " clouds fused: " << out.cloud.size() << " points";
     if (out.detection.grasps_unreachable > 0)
       s << ", " << out.detection.grasps_unreachable
-        << " grasps left out: the fingers cannot reach down (min_finger_reach)";
+        << " grasps left out: the fingers cannot reach down or are not seen (min_finger_reach, "
+           "sensor_at_cloud_origin)";
     s << ")";
     r.message = s.str();
   } catch (const Abort& e) {
@@ -507,7 +516,7 @@ void GraspServer::pcdCallback(const std_msgs::StringConstPtr& msg) {
     std_msgs::Header h;
     h.frame_id = p.pcdFrame();
     goal.cloud = ros_conversions::cloudToMessage(loadCloud(msg->data), h);
-    o = calculate(goal, nullptr);
+    o = calculate(goal, nullptr, {}, false);  // a PCD file's frame is not the sensor's
   } catch (const CloudReadError& e) {
     o.result.status = CalcGraspsResult::BAD_INPUT;
     o.result.message = e.what();

@@ -74,6 +74,7 @@ ServerParameters ServerParameters::read(const ros::NodeHandle& pnh, ParamReader*
   r.get("center_max_shift", p.center_max_shift);
   r.get("center_drop", p.center_drop);
   r.get("min_finger_reach", p.min_finger_reach);
+  r.get("sensor_at_cloud_origin", p.sensor_at_cloud_origin);
   r.get("max_opening_width", p.max_opening_width);
   r.get("threads", p.threads);
   r.get("use_prefilter", p.use_prefilter);

@@ -168,6 +168,22 @@ def test_finger_reach_parameter_matches_the_cli_option():
     assert result.grasps_unreachable == deep["grasps_unreachable"] > 0
 
 
+def test_sensor_origin_matches_the_cli_option():
+    # A sensor 80 cm in front of the table and 60 cm up: zones it does not see into are left out,
+    # in Python as in haf_detect --sensor-origin; without it an empty zone is free.
+    path = shared_cloud("table1_kinect.pcd")
+    origin = ("0", "-0.8", "0.6")
+    cli = haf_detect(path, "--top", "10", "--sensor-origin", *origin)
+    result = detector("top").detect(read_pcd(path), top_k=10, sensor_origin=[0.0, -0.8, 0.6])
+    assert_same_grasps(cli, result)
+    free = detector("top").detect(read_pcd(path), top_k=10)
+    assert result.grasps_unreachable > free.grasps_unreachable
+    none = detector("top").detect(read_pcd(path), top_k=10, sensor_origin=None).to_dict()
+    assert none["grasps"] == free.to_dict()["grasps"]
+    with pytest.raises(ValueError, match="sensor_origin"):
+        detector("top").detect(read_pcd(path), sensor_origin=[0.0, 1.0])
+
+
 def test_grasp_round_trips_through_the_json_dict():
     expected = haf_detect(shared_cloud("pcd1.pcd"), "--top", "1")["grasps"][0]
     g = haf_grasp.Grasp.from_dict(expected)

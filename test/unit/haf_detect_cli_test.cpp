@@ -144,6 +144,10 @@ TEST(HafDetectCli, BadInputGivesOneLineAndDistinctExitCode) {
       {box + " --center-shift x", 2},
       {box + " --min-reach -0.01", 2},
       {box + " --min-reach", 2},
+      {box + " --sensor-origin 0 0", 2},
+      {box + " --sensor-origin 0 0 x", 2},
+      {box + " --sensor-origin 0 0 inf", 2},
+      {box + " --sensor-origin 0 0 1 --no-sensor-origin", 2},
       {box + " --bogus", 2},
       {"", 2},
   };

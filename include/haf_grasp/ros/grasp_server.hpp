@@ -72,8 +72,10 @@ class GraspServer {
   struct Outcome;
 
   static std::shared_ptr<const Model> loadModel(const std::string& dir, bool use_prefilter);
+  /// @p sensor_frame: the cloud's frame may be the sensor's (sensor_at_cloud_origin); false
+  /// for clouds read from PCD files, whose frame is pcd_frame.
   Outcome calculate(const CalcGraspsGoal& goal, const std::atomic<bool>* cancel,
-                    const ProgressCallback& progress = {});
+                    const ProgressCallback& progress = {}, bool sensor_frame = true);
   /// Transforms `cloud` from `header`'s frame into `frame` by tf (`what` names the cloud in the
   /// abort message). @return frame_T_header. @throw Abort (BAD_INPUT: no frame_id; TF_ERROR).
   Eigen::Isometry3d toFrame(pcl::PointCloud<pcl::PointXYZ>& cloud, const std_msgs::Header& header,

@@ -77,8 +77,13 @@ struct ServerParameters {
   double center_max_shift = 0.02;      ///< [m] grasp centring along the closing axis (0 = off)
   double center_drop = 0.005;          ///< [m] centring: points this far below are not the object
   double min_finger_reach = 0.03;      ///< [m] the open fingers must get this far down (0 = off)
-  double max_opening_width = 0.10;     ///< [m] fully open gripper (the model's)
-  int threads = 0;                     ///< detector threads; 0 = all cores
+  /// the origin of a goal's or topic's cloud frame is the sensor (a depth camera's frame):
+  /// finger zones it does not see into are left out (DetectorParameters::use_sensor_origin);
+  /// never for fused views or PCD files. Off by default: a cloud published in another frame
+  /// (a table or base frame) would have every free zone unseen
+  bool sensor_at_cloud_origin = false;
+  double max_opening_width = 0.10;  ///< [m] fully open gripper (the model's)
+  int threads = 0;                  ///< detector threads; 0 = all cores
   bool use_prefilter = true;  ///< classify through the model's prefilter.svm first (if it has one)
   std::string cloud_topic;    ///< "" = off; else clouds on it are processed (best grasp published)
   bool cloud_fit_table = false;  ///< topic / PCD input: estimate the table instead of using tf
