@@ -50,9 +50,10 @@ struct ClosingBins {
   float level = 0.005f;     ///< [m] a bin is occupied if it has a point at most this far below
   int bin(double u) const { return static_cast<int>(std::floor((u - lo) / res)); }
   /// Above the table near the centre (|u| < finger_width / 2), on each side of the closing
-  /// line: the points' count and summed rise (across the band: v < 0, v >= 0).
+  /// line: the points' count and highest rise (across the band: v < 0, v >= 0).
   int n_side[2] = {0, 0};
-  double rise_side[2] = {0.0, 0.0};
+  float top_side[2] = {-std::numeric_limits<float>::infinity(),
+                       -std::numeric_limits<float>::infinity()};
   bool at(int j) const {
     return j >= 0 && j < static_cast<int>(rise.size()) &&
            rise[static_cast<std::size_t>(j)] >= -level;
@@ -118,7 +119,7 @@ ClosingBins binBand(const std::vector<Eigen::Vector3f>& points, const Grasp& g, 
     if (std::abs(u) < band && rise > table) {
       const int side = v >= 0.0f ? 1 : 0;
       ++b.n_side[side];
-      b.rise_side[side] += rise;
+      b.top_side[side] = std::max(b.top_side[side], rise);
     }
   }
   return b;
@@ -174,12 +175,13 @@ FingerCheck fingersOn(const ClosingBins& b, double shift, const Grasp& grasp, do
       std::max(b.maxRise(b.bin(l - t), b.bin(l - eps)), b.maxRise(b.bin(h), b.bin(h + t - eps)));
   r.reach = -static_cast<double>(hi);
   r.outcome = r.reach < r.required ? FingerOutcome::kBlocked : FingerOutcome::kClear;
-  // The band's halves [-w/2, 0) and [0, w/2] across the line (w = finger_width): their
-  // centroids are w/2 apart.
+  // The highest points of the band's halves [-w/2, 0) and [0, w/2] across the line (w =
+  // finger_width), taken w/2 apart: the top surface's slope, not pulled down by points seen on
+  // a side wall below an edge.
   constexpr int kMinSide = 3;
   if (b.n_side[0] >= kMinSide && b.n_side[1] >= kMinSide) {
-    const double mean0 = b.rise_side[0] / b.n_side[0], mean1 = b.rise_side[1] / b.n_side[1];
-    r.cross_slope = std::abs(mean1 - mean0) / (0.5 * p.finger_width);
+    r.cross_slope =
+        std::abs(static_cast<double>(b.top_side[1] - b.top_side[0])) / (0.5 * p.finger_width);
     if (r.outcome == FingerOutcome::kClear && p.max_cross_slope > 0.0 &&
         r.cross_slope > p.max_cross_slope)
       r.outcome = FingerOutcome::kSteep;

@@ -329,8 +329,9 @@ TEST(SeenFingerZones, AZoneInTheObjectsShadowMustBeSeenIntoFromTheSensor) {
 }
 
 // A roof over the 4 cm block: its top rises along y (across the closing line) as
-// 0.05 + k y. The band's halves (|y| < 1 cm) have mean heights 0.05 -+ k 5 mm, their
-// centroids 1 cm apart: the measured slope is k. k = 1.5 (56 deg) is steeper than
+// 0.05 + k y. The band's halves (|y| < 1 cm, sampled at |y| = 1.25 ... 8.75 mm) have their
+// highest points at y = -1.25 and 8.75 mm, 1 cm apart: the measured slope is k (taken over the
+// halves' 1 cm). k = 1.5 (56 deg) is steeper than
 // max_cross_slope (1, 45 deg): a ball's flank; k = 0.5 is held. 0 = off.
 TEST(SteepGraspSurface, ASurfaceSlopingAcrossTheClosingLineIsLeftOut) {
   auto roof = [](float k) {
@@ -352,6 +353,12 @@ TEST(SteepGraspSurface, ASurfaceSlopingAcrossTheClosingLineIsLeftOut) {
   EXPECT_NEAR(gentle.cross_slope, 0.5, 1e-4);
   // A flat top: 0; the table beside the block is not the grasped surface.
   EXPECT_NEAR(checkFingers(roof(0.0f), graspAt(0.0, 0.05), 0.05, p).cross_slope, 0.0, 1e-6);
+  // Points seen lower in one half (a side wall under an edge, every 5 mm from 1 to 4.5 cm high
+  // at y = 3.75 mm) leave its highest point, the flat top: 0 (a mean would say 1.5).
+  std::vector<Eigen::Vector3f> wall = roof(0.0f);
+  for (float x = -0.00875f; x < 0.01f; x += 0.0025f)
+    for (float z = 0.01f; z < 0.046f; z += 0.005f) wall.emplace_back(x, 0.00375f, z);
+  EXPECT_NEAR(checkFingers(wall, graspAt(0.0, 0.05), 0.05, p).cross_slope, 0.0, 1e-6);
   CenteringParameters off = p;
   off.max_cross_slope = 0.0;
   EXPECT_EQ(checkFingers(roof(1.5f), graspAt(0.0, 0.05), 0.05, off).outcome, FingerOutcome::kClear);

@@ -38,7 +38,8 @@ struct CenteringParameters {
   double min_seen = 0.015;
   /// rise over run: the grasped surface must not slope across the closing line steeper than
   /// this (45 deg; a ball's flank, where the fingers squeeze it out sideways): measured
-  /// between the two halves of the band near the centre (checkFingers()); 0 = off
+  /// between the highest points of the band's two halves near the centre (checkFingers());
+  /// 0 = off
   double max_cross_slope = 1.0;
 };
 
@@ -96,8 +97,8 @@ struct FingerCheck {
 /// An object wider than the opening (a ball's cap between the fingers) or a neighbour as high
 /// as the grasped top fails it: the fingers would stop high and pinch the top, which slips.
 /// The grasped surface must not slope across the closing line steeper than max_cross_slope
-/// (the mean heights of the band's two halves within finger_width / 2 of the centre, above
-/// the table): kSteep otherwise.
+/// (the highest points of the band's two halves within finger_width / 2 of the centre, above
+/// the table, taken finger_width / 2 apart): kSteep otherwise.
 /// With the @p sensor position (same frame) an empty zone is not taken for free space: each
 /// zone must be seen, down to min(min_seen, required), by a line of sight from the sensor to
 /// a point (passing through it or ending in it), or the check is kUnseen. The far side of an

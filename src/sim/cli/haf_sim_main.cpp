@@ -41,7 +41,9 @@ const char* kUsage =
     "                 [--min-reach M (haf methods: the open fingers must reach this far below "
     "the grasp centre, m, default 0.03; 0 = off)]\n"
     "                 [--no-sensor-origin (haf methods: empty finger zones count as free, not "
-    "only zones the camera sees)]\n"
+    "only zones the camera sees)] [--min-seen M (default 0.015)]\n"
+    "                 [--max-cross-slope S (haf methods: steepest grasped surface across the "
+    "closing line, rise/run, default 1; 0 = off)]\n"
     "                 [--gripper YAML (default config/grippers/generic_8cm.yaml)]\n"
     "                 [--views 1|2 (default 1)] [--camera side|head (default side)] "
     "[--max-failures N (default 2)]\n"
@@ -271,6 +273,10 @@ int cmdBench(const Args& a) {
   centering.drop = a.real("center-drop", centering.drop);
   centering.min_reach = a.real("min-reach", centering.min_reach);
   if (!(centering.min_reach >= 0.0)) throw UsageError("--min-reach must be >= 0 m");
+  centering.max_cross_slope = a.real("max-cross-slope", centering.max_cross_slope);
+  if (!(centering.max_cross_slope >= 0.0)) throw UsageError("--max-cross-slope must be >= 0");
+  centering.min_seen = a.real("min-seen", centering.min_seen);
+  if (!(centering.min_seen >= 0.0)) throw UsageError("--min-seen must be >= 0 m");
   if (!(centering.max_shift >= 0.0)) throw UsageError("--center-shift must be >= 0 m");
   if (!(centering.drop > 0.0)) throw UsageError("--center-drop must be > 0 m");
   std::vector<std::shared_ptr<const GraspMethod>> methods;
