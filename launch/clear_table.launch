@@ -19,6 +19,8 @@
   <arg name="rviz" default="false" doc="start rviz (config/clear_table.rviz)"/>
   <arg name="plan_time" default="10.0" doc="[s] planning budget per attempt"/>
   <arg name="table_frame" default="table"/>
+  <arg name="sensor_at_cloud_origin" default="false"
+       doc="the simulated cameras publish in their optical frames: true = the detector checks that finger zones are seen (README, Seen finger zones)"/>
 
   <include file="$(find haf_grasp)/launch/sim_world.launch">
     <arg name="scene" value="$(arg scene)"/>
@@ -32,6 +34,7 @@
   <include file="$(find haf_grasp)/launch/grasp_server.launch">
     <arg name="base_frame" value="$(arg table_frame)"/>
   </include>
+  <param name="grasp_server/sensor_at_cloud_origin" value="$(arg sensor_at_cloud_origin)"/>
   <include file="$(find haf_grasp)/launch/approach_planner.launch">
     <arg name="robot" value="$(arg robot)"/>
     <arg name="table_frame" value="$(arg table_frame)"/>

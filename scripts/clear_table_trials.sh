@@ -5,6 +5,7 @@
 # ROS master port, niced; writes out/clear_table/<robot>_<mode>.json and prints a Markdown table.
 #   bash scripts/clear_table_trials.sh                    ROUNDS=10 COUNT=5 SEED=100 ROBOTS="pr2 ..."
 #   CAMERAS=2 (the second camera's cloud goes to calc_grasps as additional_clouds)
+#   SENSOR=true (clear_table.launch sensor_at_cloud_origin: the server checks seen finger zones)
 # Needs a built workspace (WS, default <clone>_ws).
 set -euo pipefail
 ROOT="$(cd "$(dirname "$0")/.." && pwd)"
@@ -16,6 +17,7 @@ ROBOTS="${ROBOTS:-schunk_lwa pr2 kuka_lwr}"
 BASKET_ROBOT="${BASKET_ROBOT-pr2}"  # empty: no basket run
 TIME_SCALE="${TIME_SCALE:-10}"
 CAMERAS="${CAMERAS:-1}"
+SENSOR="${SENSOR:-false}"  # clear_table.launch sensor_at_cloud_origin
 PORT="${ROS_PORT:-11397}"
 OUT="${OUT:-$ROOT/out/clear_table}"
 export PATH=/usr/bin:/bin:$PATH
@@ -32,7 +34,8 @@ trap cleanup EXIT
 run() {  # robot scene mode
   local robot=$1 scene=$2 mode=$3
   nice -n 10 roslaunch -p "$PORT" haf_grasp clear_table.launch robot:="$robot" scene:="$scene" \
-    count:="$COUNT" seed:="$SEED" time_scale:="$TIME_SCALE" cameras:="$CAMERAS" run:=false \
+    count:="$COUNT" seed:="$SEED" time_scale:="$TIME_SCALE" cameras:="$CAMERAS" \
+    sensor_at_cloud_origin:="$SENSOR" run:=false \
     > "$OUT/${robot}_${mode}.log" 2>&1 &
   launch_pid=$!
   nice -n 10 /usr/bin/python3 "$ROOT/scripts/clear_table_client.py" --robot "$robot" --mode "$mode" \
