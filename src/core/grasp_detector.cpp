@@ -309,7 +309,7 @@ struct GraspDetector::Prepared {
   Eigen::Isometry3d table_from_input = Eigen::Isometry3d::Identity();
   std::vector<Eigen::Vector3f> points;  // table frame, cropped around the search area
   SearchArea area;
-  std::optional<Eigen::Vector3f> sensor;  // table frame (sensor_origin_set)
+  std::optional<Eigen::Vector3f> sensor;  // table frame (use_sensor_origin)
 };
 
 GraspDetector::GraspDetector(FeatureSet features, std::shared_ptr<const Classifier> classifier,

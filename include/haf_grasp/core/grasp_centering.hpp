@@ -11,7 +11,6 @@
 #include <Eigen/Core>
 
 #include <limits>
-
 #include <optional>
 #include <vector>
 

@@ -75,11 +75,11 @@ struct DetectorParameters {
   /// and grasps whose open fingers cannot reach centering.min_reach down are left out, the next
   /// ranked ones taking their place (checkFingers(); min_reach = 0: off).
   CenteringParameters centering;
-  /// The cloud's sensor_origin_ (PCL's field; a PCD file's VIEWPOINT; zero for a cloud in the
-  /// camera's frame) is the sensor's position [m, input frame]: a returned grasp's finger
-  /// zones must then be seen down to the required depth, not only be empty (checkFingers()
-  /// with a sensor). false = empty zones are free (clouds fused from several views, or whose
-  /// origin is not the sensor's).
+  /// The cloud's sensor_origin_ (PCL's field; zero, the default, for a cloud in the camera's
+  /// frame; loadCloud() leaves it zero) is the sensor's position [m, input frame]: a returned
+  /// grasp's finger zones must then be seen centering.min_seen deep, not only be empty
+  /// (checkFingers() with a sensor). false = empty zones are free (clouds fused from several
+  /// views, or whose origin is not the sensor's).
   bool use_sensor_origin = false;
   bool fit_table = false;  ///< estimate the table plane (input is a camera frame)
   /// A known input -> table transform (e.g. tf, or a camera pose in a z-up world with the table
