@@ -43,6 +43,30 @@ const Outcome& fusedOutcome() {
   return o;
 }
 
+/// haf_detect's JSON on @p cloud (saved in base_link as @p name.pcd) with --top 10 and @p args.
+nlohmann::json detectOnPcd(const Cloud& cloud, const std::string& name, const std::string& args) {
+  const std::string pcd = scratch() + "/" + name + ".pcd";
+  haf_grasp::saveCloud(pcd, cloud);
+  const haf_grasp::test::CommandResult cli = haf_grasp::test::runCommand(
+      std::string(HAF_DETECT_BIN) + " " + pcd + " --top 10" + args, scratch());
+  EXPECT_EQ(0, cli.code) << cli.err;
+  return nlohmann::json::parse(cli.out);
+}
+
+/// The server's grasps are haf_detect's (@p j), in order.
+void expectCliGrasps(const nlohmann::json& j, const Outcome& o) {
+  ASSERT_EQ(State::SUCCEEDED, o.state.state_) << o.result.message;
+  ASSERT_EQ(j.at("grasps").size(), o.result.grasps.size()) << o.result.message;
+  ASSERT_FALSE(o.result.grasps.empty());
+  for (std::size_t i = 0; i < o.result.grasps.size(); ++i) {
+    const haf_grasp::Grasp ref = haf_grasp::graspFromJson(j.at("grasps")[i]);
+    const haf_grasp::Grasp g = conv::graspFromMessage(o.result.grasps[i]);
+    EXPECT_NEAR(ref.score, g.score, 1e-4 * (1 + ref.score)) << i;
+    EXPECT_LT((ref.center - g.center).norm(), 1e-5) << i;
+    EXPECT_NEAR(ref.roll, g.roll, 1e-6) << i;
+  }
+}
+
 TEST(MultiView, TwoViewsThroughTfGiveTheGraspsOfTheCloudFusedInTheGraspFrame) {
   const Outcome& server = fusedOutcome();
   ASSERT_EQ(State::SUCCEEDED, server.state.state_) << server.result.message;
@@ -78,24 +102,10 @@ TEST(MultiView, FusedViewsCentreTheGraspsThatOneViewShiftsTowardItsCamera) {
 
 TEST(MultiView, OldStyleGoalGivesTheCliGrasps) {
   // A goal that leaves additional_clouds empty: the grasps of haf_detect on the same cloud.
-  const std::string pcd = scratch() + "/view0_base.pcd";
-  haf_grasp::saveCloud(pcd, viewInBase(0));
-  const haf_grasp::test::CommandResult cli =
-      haf_grasp::test::runCommand(std::string(HAF_DETECT_BIN) + " " + pcd + " --top 10", scratch());
-  ASSERT_EQ(0, cli.code) << cli.err;
-  const nlohmann::json j = nlohmann::json::parse(cli.out);
+  const nlohmann::json j = detectOnPcd(viewInBase(0), "view0_base", "");
   const Outcome o = run(goalFor(message(viewCloud(0), viewFrame(0))));
-  ASSERT_EQ(State::SUCCEEDED, o.state.state_) << o.result.message;
   EXPECT_EQ(std::string::npos, o.result.message.find("fused")) << o.result.message;
-  ASSERT_EQ(j.at("grasps").size(), o.result.grasps.size());
-  ASSERT_FALSE(o.result.grasps.empty());
-  for (std::size_t i = 0; i < o.result.grasps.size(); ++i) {
-    const haf_grasp::Grasp ref = haf_grasp::graspFromJson(j.at("grasps")[i]);
-    const haf_grasp::Grasp g = conv::graspFromMessage(o.result.grasps[i]);
-    EXPECT_NEAR(ref.score, g.score, 1e-4 * (1 + ref.score)) << i;
-    EXPECT_LT((ref.center - g.center).norm(), 1e-5) << i;
-    EXPECT_NEAR(ref.roll, g.roll, 1e-6) << i;
-  }
+  expectCliGrasps(j, o);
 }
 
 TEST(MultiView, AdditionalCloudInAnUnknownFrameAbortsNamingItsIndex) {
@@ -210,37 +220,17 @@ TEST(MultiView, PythonClientSendsAdditionalPcds) {
 // hidden: grasps with a finger there are left out), so the parameter is seen to act. Two fused
 // views have no one sensor: they give haf_detect's grasps without one on the cloud fused by hand.
 TEST(SensorOrigin, ACameraFrameCloudsOriginIsTheSensor) {
-  auto detect = [](const Cloud& cloud, const std::string& name, const std::string& args) {
-    const std::string pcd = scratch() + "/" + name + ".pcd";
-    haf_grasp::saveCloud(pcd, cloud);
-    const haf_grasp::test::CommandResult cli = haf_grasp::test::runCommand(
-        std::string(HAF_DETECT_BIN) + " " + pcd + " --top 10" + args, scratch());
-    EXPECT_EQ(0, cli.code) << cli.err;
-    return nlohmann::json::parse(cli.out);
-  };
-  auto expectCliGrasps = [](const nlohmann::json& j, const Outcome& o) {
-    ASSERT_EQ(State::SUCCEEDED, o.state.state_) << o.result.message;
-    ASSERT_EQ(j.at("grasps").size(), o.result.grasps.size()) << o.result.message;
-    ASSERT_FALSE(o.result.grasps.empty());
-    for (std::size_t i = 0; i < o.result.grasps.size(); ++i) {
-      const haf_grasp::Grasp ref = haf_grasp::graspFromJson(j.at("grasps")[i]);
-      const haf_grasp::Grasp g = conv::graspFromMessage(o.result.grasps[i]);
-      EXPECT_NEAR(ref.score, g.score, 1e-4 * (1 + ref.score)) << i;
-      EXPECT_LT((ref.center - g.center).norm(), 1e-5) << i;
-      EXPECT_NEAR(ref.roll, g.roll, 1e-6) << i;
-    }
-  };
   const Eigen::Vector3d eye = world().camera[0].translation();
   std::ostringstream origin;
   origin.precision(17);
   origin << " --sensor-origin " << eye.x() << " " << eye.y() << " " << eye.z();
-  const nlohmann::json seen = detect(viewInBase(0), "view0_seen", origin.str());
-  const nlohmann::json free = detect(viewInBase(0), "view0_free", "");
+  const nlohmann::json seen = detectOnPcd(viewInBase(0), "view0_seen", origin.str());
+  const nlohmann::json free = detectOnPcd(viewInBase(0), "view0_free", "");
   ASSERT_GT(seen.at("grasps_unreachable").get<int>(), free.at("grasps_unreachable").get<int>());
   const Outcome one = run(goalFor(message(viewCloud(0), viewFrame(0))));
   EXPECT_NE(std::string::npos, one.result.message.find("not seen")) << one.result.message;
   expectCliGrasps(seen, one);
-  expectCliGrasps(detect(fusedByHand(), "fused_free", ""), fusedOutcome());
+  expectCliGrasps(detectOnPcd(fusedByHand(), "fused_free", ""), fusedOutcome());
 }
 
 }  // namespace
