@@ -156,7 +156,7 @@ int run(const std::vector<std::string>& args) {
 
   p.use_sensor_origin = sensor.has_value();
   pcl::PointCloud<pcl::PointXYZ> cloud = loadCloud(cloud_path);
-  if (sensor) cloud.sensor_origin_ = Eigen::Vector4f(sensor->x(), sensor->y(), sensor->z(), 0.0f);
+  if (sensor) setSensorOrigin(cloud, sensor->cast<double>());
   std::unique_ptr<GraspDetector> detector;
   try {
     detector = std::make_unique<GraspDetector>(GraspDetector::fromModelDir(model_dir, p));

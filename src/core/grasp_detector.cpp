@@ -312,6 +312,12 @@ struct GraspDetector::Prepared {
   std::optional<Eigen::Vector3f> sensor;  // table frame (use_sensor_origin)
 };
 
+void setSensorOrigin(pcl::PointCloud<pcl::PointXYZ>& cloud, const Eigen::Vector3d& origin) {
+  cloud.sensor_origin_ =
+      Eigen::Vector4f(static_cast<float>(origin.x()), static_cast<float>(origin.y()),
+                      static_cast<float>(origin.z()), 0.0f);
+}
+
 GraspDetector::GraspDetector(FeatureSet features, std::shared_ptr<const Classifier> classifier,
                              DetectorParameters params)
     : features_(std::move(features)),

@@ -160,9 +160,7 @@ class Detector {
       DetectorParameters p = params_;
       applyDetectorParameters(p, kw, true);
       if (!sensor_origin.is_none()) {  // the sensor's position in the input frame
-        const Eigen::Vector3d o = vectorFromArray(sensor_origin, 3, "sensor_origin");
-        cloud.sensor_origin_ = Eigen::Vector4f(static_cast<float>(o.x()), static_cast<float>(o.y()),
-                                               static_cast<float>(o.z()), 0.0f);
+        setSensorOrigin(cloud, vectorFromArray(sensor_origin, 3, "sensor_origin"));
         p.use_sensor_origin = true;
       }
       det = std::make_shared<const GraspDetector>(models_, p);

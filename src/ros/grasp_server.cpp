@@ -329,8 +329,7 @@ GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
     // One camera-frame cloud: its origin, in the detector's input frame, is the sensor.
     if (sensor_frame && sp.sensor_at_cloud_origin && views == 1) {
       dp.use_sensor_origin = true;
-      const Eigen::Vector3f origin = out_from_cloud.translation().cast<float>();
-      cloud.sensor_origin_ = Eigen::Vector4f(origin.x(), origin.y(), origin.z(), 0.0f);
+      setSensorOrigin(cloud, out_from_cloud.translation());
     }
 
     auto detector = std::make_shared<GraspDetector>(model->models, dp);

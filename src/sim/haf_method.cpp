@@ -30,9 +30,7 @@ HafMethod::~HafMethod() = default;
 Proposal HafMethod::propose(const View& view, Rng&) const {
   Proposal out;
   pcl::PointCloud<pcl::PointXYZ> cloud;
-  const Eigen::Vector3d eye = view.world_T_camera.translation();
-  cloud.sensor_origin_ = Eigen::Vector4f(static_cast<float>(eye.x()), static_cast<float>(eye.y()),
-                                         static_cast<float>(eye.z()), 0.0f);
+  setSensorOrigin(cloud, view.world_T_camera.translation());  // read only for one view
   for (const auto& p : view.cloud) {
     if (!p.allFinite()) continue;
     const Eigen::Vector3d w = view.world_T_camera * p.cast<double>();

@@ -714,7 +714,7 @@ TEST(GraspDetector, WithTheSensorOriginHiddenFingerZonesAreLeftOut) {
   ASSERT_FALSE(free.grasps.empty());
   EXPECT_GT(unseen(free), 0);
   p.use_sensor_origin = true;
-  cloud.sensor_origin_ = Eigen::Vector4f(sensor.x(), sensor.y(), sensor.z(), 0.0f);
+  setSensorOrigin(cloud, sensor.cast<double>());
   const DetectionResult seen = detector(p).detect(cloud);
   ASSERT_FALSE(seen.grasps.empty());
   EXPECT_EQ(0, unseen(seen));

@@ -174,6 +174,10 @@ struct DetectorModels {
   static DetectorModels load(const std::string& model_dir, bool use_prefilter);
 };
 
+/// Sets @p cloud's sensor_origin_ (PCL's field, w = 0) to @p origin [m, the cloud's frame]: the
+/// position DetectorParameters::use_sensor_origin reads.
+void setSensorOrigin(pcl::PointCloud<pcl::PointXYZ>& cloud, const Eigen::Vector3d& origin);
+
 /// The HAF/SHAF grasp detector. Immutable after construction; detect() may be called from
 /// several threads.
 class GraspDetector {
