@@ -9,6 +9,7 @@ haf_add_ros_free_library(haf_grasp_core
   src/core/table_frame.cpp
   src/core/window_grid.cpp
   src/core/grasp_centering.cpp
+  src/core/grasp_balance.cpp
   src/core/grasp_detector.cpp
   src/io/cloud_io.cpp
   src/io/pcd_reader.cpp
@@ -40,7 +41,7 @@ target_compile_definitions(haf_detect PRIVATE
   HAF_GRASP_DEFAULT_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/model")
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t height_grid_test window_grid_test grasp_centering_test features_test classifier_test weighting_test grasp_detector_test
+  foreach(t height_grid_test window_grid_test grasp_centering_test grasp_balance_test features_test classifier_test weighting_test grasp_detector_test
             cloud_io_test pcd_reader_test cloud_fusion_test haf_detect_cli_test png_panels_test
             io_fuzz_regression_test)
     catkin_add_gtest(${t} test/unit/${t}.cpp)

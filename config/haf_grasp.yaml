@@ -25,6 +25,7 @@ flat_object_height: 0.01    # [m] flat objects: centres down to this, 1 cm above
 center_max_shift: 0.02      # [m] grasps move up to this along their closing axis to the middle of the top face between the fingers; 0 = off
 center_drop: 0.005          # [m] grasp centring: points this far below the grasp centre are not its object
 min_finger_reach: 0.03      # [m] grasps whose open fingers land on something less than this below the grasp centre (or above the table, if nearer) are left out; 0 = off
+max_moment: 2.5e-5         # [m^4] grasps holding the surface connected to them with a larger volume moment about the closing line are left out (the object would turn out of the fingers); 0 = off
 sensor_at_cloud_origin: false  # true for clouds in a camera frame: its origin is the sensor, and grasps whose finger zones it does not see into are left out
 max_opening_width: 0.10     # [m] fully open gripper (the model was trained for 0.10)
 threads: 0                  # detector worker threads; 0 = all cores

@@ -38,7 +38,8 @@ add_library(fuzz_core STATIC
   ${src}/core/height_grid.cpp ${src}/core/features.cpp ${src}/core/dot_kernel.cpp
   ${src}/core/classifier.cpp ${src}/core/svm_model_file.cpp ${src}/core/weighting.cpp
   ${src}/core/table_frame.cpp
-  ${src}/core/window_grid.cpp ${src}/core/grasp_centering.cpp ${src}/core/grasp_detector.cpp
+  ${src}/core/window_grid.cpp ${src}/core/grasp_centering.cpp ${src}/core/grasp_balance.cpp
+  ${src}/core/grasp_detector.cpp
   ${src}/io/cloud_io.cpp ${src}/io/pcd_reader.cpp ${src}/io/rgb_image.cpp ${src}/io/grasp_output.cpp)
 target_include_directories(fuzz_core PUBLIC ${HAF_ROOT}/include)
 target_include_directories(fuzz_core SYSTEM PUBLIC ${PCL_INCLUDE_DIRS} ${LIBSVM_INCLUDE_DIR})

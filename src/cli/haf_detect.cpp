@@ -39,7 +39,7 @@ const char* kUsageText =
     "                  [--max-time S] [--threshold Q] [--threads N] [--min-height M] "
     "[--flat-height M] "
     "[--center-shift M] [--center-drop M] [--min-reach M] [--no-prefilter]\n"
-    "                  [--sensor-origin X Y Z | --no-sensor-origin]";
+    "                  [--sensor-origin X Y Z | --no-sensor-origin] [--max-moment V]";
 
 using cli::number;
 
@@ -53,6 +53,7 @@ int run(const std::vector<std::string>& args) {
   double max_time = p.max_time, threshold = 0.0, min_height = p.min_center_height;
   double flat_height = p.flat_object_height;
   CenteringParameters centering = p.centering;
+  double max_moment = p.balance.max_moment;
   bool use_prefilter = true;
   // The sensor's position, input frame: the origin of a camera-frame cloud (a camera pose file
   // or --fit-table), --sensor-origin for a table-frame one; unknown otherwise.
@@ -109,6 +110,9 @@ int run(const std::vector<std::string>& args) {
     } else if (a == "--min-reach") {
       centering.min_reach = number(a, value());
       if (!(centering.min_reach >= 0.0)) throw UsageError("--min-reach must be >= 0 m");
+    } else if (a == "--max-moment") {
+      max_moment = number(a, value());
+      if (!(max_moment >= 0.0)) throw UsageError("--max-moment must be >= 0 m^4");
     } else if (a == "--sensor-origin") {
       Eigen::Vector3f s;
       for (int k = 0; k < 3; ++k) s[k] = static_cast<float>(number(a, value()));
@@ -148,6 +152,7 @@ int run(const std::vector<std::string>& args) {
   p.min_center_height = min_height;
   p.flat_object_height = flat_height;
   p.centering = centering;
+  p.balance.max_moment = max_moment;
   p.use_prefilter = use_prefilter;
   if (!pose_path.empty()) {
     p.table_from_input_set = true;
@@ -174,6 +179,9 @@ int run(const std::vector<std::string>& args) {
     if (result.grasps_unreachable > 0)
       std::cerr << "; " << result.grasps_unreachable
                 << " left out: the fingers cannot reach down or are not seen, --min-reach";
+    if (result.grasps_unbalanced > 0)
+      std::cerr << "; " << result.grasps_unbalanced
+                << " left out: the object would turn about the closing line, --max-moment";
     std::cerr << ")\n";
     return kNoGrasp;
   }

@@ -296,6 +296,13 @@ void DetectorParameters::validate() const {
   if (!(cp.min_seen >= 0.0 && std::isfinite(cp.min_seen))) bad("centering.min_seen must be >= 0 m");
   if (!(cp.max_cross_slope >= 0.0 && std::isfinite(cp.max_cross_slope)))
     bad("centering.max_cross_slope must be >= 0");
+  const BalanceParameters& bp = balance;
+  if (!(bp.max_moment >= 0.0 && std::isfinite(bp.max_moment)))
+    bad("balance.max_moment must be >= 0 m^4");
+  for (double v : {bp.radius, bp.cell_size, bp.max_step})
+    if (!(v > 0.0 && std::isfinite(v))) bad("balance.radius, cell_size and max_step must be > 0 m");
+  if (!(bp.radius <= 1.0)) bad("balance.radius must be <= 1 m");
+  if (!std::isfinite(bp.min_height)) bad("balance.min_height must be finite");
   if (threads < 0) bad("threads must be >= 0");
   if (table_from_input_set) {
     const Eigen::Matrix3d r = table_from_input.linear();
@@ -648,6 +655,11 @@ DetectionResult GraspDetector::detect(const pcl::PointCloud<pcl::PointXYZ>& clou
         centerAndCheck(prep.points, centred, centred.center.z(), cp, prep.sensor).fingers.outcome;
     if (fingers != FingerOutcome::kClear && fingers != FingerOutcome::kOff) {
       ++result.grasps_unreachable;
+      continue;
+    }
+    if (checkBalance(prep.points, centred, params_.balance).outcome ==
+        BalanceOutcome::kUnbalanced) {
+      ++result.grasps_unbalanced;
       continue;
     }
     const Grasp g = transformed(centred, input_from_table);

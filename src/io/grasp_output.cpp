@@ -252,6 +252,7 @@ nlohmann::json toJson(const DetectionResult& r) {
   out["hypotheses"] = {{"total", r.hypotheses_total}, {"done", r.hypotheses_done}};
   out["windows_classified"] = r.windows_classified;
   out["grasps_unreachable"] = r.grasps_unreachable;
+  out["grasps_unbalanced"] = r.grasps_unbalanced;
   out["search_area"] = {{"center", {r.search_center.x(), r.search_center.y()}},
                         {"size", {r.search_size.x(), r.search_size.y()}},
                         {"frame", "table"}};

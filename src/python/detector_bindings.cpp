@@ -45,7 +45,7 @@ std::vector<std::string> detectorParameterNames() {
   std::vector<std::string> n = detectorFields().names();
   for (const char* k : {"rolls", "tilts", "width_fractions", "search_center", "search_size",
                         "max_time", "quality_threshold", "table_from_input", "center_max_shift",
-                        "center_drop", "min_finger_reach"})
+                        "center_drop", "min_finger_reach", "max_moment"})
     n.emplace_back(k);
   return n;
 }
@@ -82,6 +82,8 @@ bool setSpecial(DetectorParameters& p, const std::string& key, const py::handle&
     p.centering.drop = py::cast<double>(v);
   } else if (key == "min_finger_reach") {
     p.centering.min_reach = py::cast<double>(v);
+  } else if (key == "max_moment") {  // DetectorParameters::balance
+    p.balance.max_moment = py::cast<double>(v);
   } else if (key == "table_from_input") {
     p.table_from_input_set = !v.is_none();
     p.table_from_input =
@@ -117,6 +119,7 @@ py::dict detectorParameterDict(const DetectorParameters& p) {
   d["center_max_shift"] = p.centering.max_shift;
   d["center_drop"] = p.centering.drop;
   d["min_finger_reach"] = p.centering.min_reach;
+  d["max_moment"] = p.balance.max_moment;
   d["table_from_input"] =
       p.table_from_input_set ? py::cast(Eigen::Matrix4d(p.table_from_input.matrix())) : py::none();
   return d;
@@ -258,6 +261,7 @@ void bindResult(py::module_& m) {
       .def_readonly("hypotheses_done", &DetectionResult::hypotheses_done)
       .def_readonly("windows_classified", &DetectionResult::windows_classified)
       .def_readonly("grasps_unreachable", &DetectionResult::grasps_unreachable)
+      .def_readonly("grasps_unbalanced", &DetectionResult::grasps_unbalanced)
       .def_readonly("timing_ms", &DetectionResult::timing_ms, "wall 'total', CPU per stage [ms]")
       .def_property_readonly("best_hypothesis",
                              [](const DetectionResult& r) {

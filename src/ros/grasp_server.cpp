@@ -49,6 +49,7 @@ GraspServerConfig toConfig(const ServerParameters& p) {
   c.center_max_shift = p.center_max_shift;
   c.center_drop = p.center_drop;
   c.min_finger_reach = p.min_finger_reach;
+  c.max_moment = p.max_moment;
   c.sensor_at_cloud_origin = p.sensor_at_cloud_origin;
   c.max_opening_width = p.max_opening_width;
   c.threads = p.threads;
@@ -78,6 +79,7 @@ ServerParameters fromConfig(const GraspServerConfig& c, ServerParameters p) {
   p.center_max_shift = c.center_max_shift;
   p.center_drop = c.center_drop;
   p.min_finger_reach = c.min_finger_reach;
+  p.max_moment = c.max_moment;
   p.sensor_at_cloud_origin = c.sensor_at_cloud_origin;
   p.max_opening_width = c.max_opening_width;
   p.threads = c.threads;
@@ -138,6 +140,7 @@ DetectorParameters detectorParameters(const CalcGraspsGoal& goal, const ServerPa
   p.centering.max_shift = sp.center_max_shift;
   p.centering.drop = sp.center_drop;
   p.centering.min_reach = sp.min_finger_reach;
+  p.balance.max_moment = sp.max_moment;
   p.max_opening_width = sp.max_opening_width;
   p.threads = sp.threads;
   try {
@@ -388,6 +391,9 @@ GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
       s << ", " << out.detection.grasps_unreachable
         << " grasps left out: the fingers cannot reach down or are not seen (min_finger_reach, "
            "sensor_at_cloud_origin)";
+    if (out.detection.grasps_unbalanced > 0)
+      s << ", " << out.detection.grasps_unbalanced
+        << " grasps left out: the object would turn about the closing line (max_moment)";
     s << ")";
     r.message = s.str();
   } catch (const Abort& e) {

@@ -9,7 +9,7 @@ namespace sim {
 
 HafMethod::HafMethod(const std::string& model_dir, std::string name, const std::string& profile,
                      double max_opening, const CenteringParameters& centering,
-                     bool use_sensor_origin)
+                     bool use_sensor_origin, const BalanceParameters& balance)
     : name_(std::move(name)) {
   if (profile != "top" && profile != "full")
     throw std::invalid_argument("HafMethod: unknown profile '" + profile + "' (top, full)");
@@ -18,6 +18,7 @@ HafMethod::HafMethod(const std::string& model_dir, std::string name, const std::
       profile == "full" ? DetectorParameters::full() : DetectorParameters::top();
   params.threads = 1;
   params.centering = centering;
+  params.balance = balance;
   if (max_opening > 0.0) params.max_opening_width = max_opening;
   const DetectorModels models = DetectorModels::load(model_dir, params.use_prefilter);
   fused_detector_ = std::make_unique<GraspDetector>(models, params);

@@ -168,6 +168,23 @@ def test_finger_reach_parameter_matches_the_cli_option():
     assert result.grasps_unreachable == deep["grasps_unreachable"] > 0
 
 
+def test_balance_parameter_matches_the_cli_option():
+    # pcd10: the default limit leaves out grasps near the ends of its objects, in Python as in
+    # haf_detect; with the check off none is left out
+    path = shared_cloud("pcd10.pcd")
+    assert detector("top").parameters["max_moment"] == pytest.approx(2.5e-5)
+    cli = haf_detect(path, "--top", "10")
+    result = detector("top").detect(read_pcd(path), top_k=10)
+    assert_same_grasps(cli, result)
+    assert result.grasps_unbalanced == cli["grasps_unbalanced"] > 0
+    off = haf_detect(path, "--top", "10", "--max-moment", "0")
+    result = detector("top").detect(read_pcd(path), top_k=10, max_moment=0.0)
+    assert_same_grasps(off, result)
+    assert result.grasps_unbalanced == 0 and off["grasps_unbalanced"] == 0
+    with pytest.raises(ValueError, match="max_moment"):
+        detector("top").detect(read_pcd(path), max_moment=-1.0)
+
+
 def test_sensor_origin_matches_the_cli_option():
     # A sensor 80 cm in front of the table and 60 cm up: zones it does not see into are left out,
     # in Python as in haf_detect --sensor-origin; without it an empty zone is free.

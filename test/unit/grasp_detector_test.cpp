@@ -728,3 +728,67 @@ TEST(GraspDetector, WithTheSensorOriginHiddenFingerZonesAreLeftOut) {
     EXPECT_EQ(e.code(), DetectionError::Code::kBadSensorOrigin);
   }
 }
+
+// A bar 30 x 6 cm, 6 cm high: every grasp across it fits the opening, but one near its end
+// holds it far from its middle (the model ranks the ends first). Without the balance check
+// some returned grasps' volume moment about the closing line is over the limit; with it none
+// is, those left out are counted, and the best grasp is the best balanced one.
+TEST(GraspDetector, GraspsTheObjectWouldTurnOutOfAreLeftOut) {
+  const pcl::PointCloud<pcl::PointXYZ> cloud = boxScene(0.15, 0.03, 0.06, 0.0);
+  std::vector<Eigen::Vector3f> points;
+  for (const auto& p : cloud) points.emplace_back(p.x, p.y, p.z);
+  DetectorParameters p = DetectorParameters::top();
+  const BalanceParameters limit = p.balance;
+  auto unbalanced = [&](const DetectionResult& res) {
+    int n = 0;
+    for (const Grasp& g : res.grasps)
+      n += checkBalance(points, g, limit).outcome == BalanceOutcome::kUnbalanced;
+    return n;
+  };
+  p.balance.max_moment = 0.0;
+  const DetectionResult off = detector(p).detect(cloud);
+  ASSERT_FALSE(off.grasps.empty());
+  EXPECT_EQ(0, off.grasps_unbalanced);
+  EXPECT_GT(unbalanced(off), 0);
+  const DetectionResult on = detector().detect(cloud);
+  ASSERT_FALSE(on.grasps.empty());
+  EXPECT_GT(on.grasps_unbalanced, 0);
+  EXPECT_EQ(0, unbalanced(on));
+  // The best grasp left is the best balanced one of the unchecked ranking.
+  for (const Grasp& g : off.grasps) {
+    if (checkBalance(points, g, limit).outcome == BalanceOutcome::kUnbalanced) continue;
+    EXPECT_TRUE(g.center.isApprox(on.grasps.front().center, 1e-9));
+    EXPECT_TRUE(g.closing.isApprox(on.grasps.front().closing, 1e-9));
+    break;
+  }
+}
+
+TEST(GraspDetector, BadBalanceParametersAreNamed) {
+  auto message = [](const BalanceParameters& b) {
+    DetectorParameters p;
+    p.balance = b;
+    try {
+      p.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  BalanceParameters b;
+  EXPECT_EQ("accepted", message(b));
+  b.max_moment = 0.0;
+  EXPECT_EQ("accepted", message(b));
+  b.max_moment = -1e-6;
+  EXPECT_EQ("balance.max_moment must be >= 0 m^4", message(b));
+  b.max_moment = NAN;
+  EXPECT_EQ("balance.max_moment must be >= 0 m^4", message(b));
+  b = BalanceParameters();
+  b.cell_size = 0.0;
+  EXPECT_EQ("balance.radius, cell_size and max_step must be > 0 m", message(b));
+  b = BalanceParameters();
+  b.radius = 5.0;
+  EXPECT_EQ("balance.radius must be <= 1 m", message(b));
+  b = BalanceParameters();
+  b.min_height = INFINITY;
+  EXPECT_EQ("balance.min_height must be finite", message(b));
+}

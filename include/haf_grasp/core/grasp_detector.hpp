@@ -5,6 +5,7 @@
 
 #include "haf_grasp/core/classifier.hpp"
 #include "haf_grasp/core/features.hpp"
+#include "haf_grasp/core/grasp_balance.hpp"
 #include "haf_grasp/core/grasp_centering.hpp"
 #include "haf_grasp/core/height_grid.hpp"
 #include "haf_grasp/core/table_frame.hpp"
@@ -75,6 +76,10 @@ struct DetectorParameters {
   /// and grasps whose open fingers cannot reach centering.min_reach down are left out, the next
   /// ranked ones taking their place (checkFingers(); min_reach = 0: off).
   CenteringParameters centering;
+  /// Grasps that would hold the object far from its estimated centre of mass along the fingers
+  /// (it turns about the closing line) are left out too (checkBalance(); balance.max_moment = 0:
+  /// off).
+  BalanceParameters balance;
   /// The cloud's sensor_origin_ (PCL's field; zero, the default, for a cloud in the camera's
   /// frame; loadCloud() leaves it zero) is the sensor's position [m, input frame]: a returned
   /// grasp's finger zones must then be seen centering.min_seen deep, not only be empty
@@ -148,6 +153,8 @@ struct DetectionResult {
   long windows_classified = 0;
   /// ranked grasps left out because their fingers could not reach down (centering.min_reach)
   int grasps_unreachable = 0;
+  /// ranked grasps left out because the object would turn about their closing line (balance)
+  int grasps_unbalanced = 0;
   std::map<std::string, double> timing_ms;  ///< wall "total", summed CPU per stage
   Hypothesis best_hypothesis;
 };

@@ -44,6 +44,8 @@ const char* kUsage =
     "only zones the camera sees)] [--min-seen M (default 0.015)]\n"
     "                 [--max-cross-slope S (haf methods: steepest grasped surface across the "
     "closing line, rise/run, default 1; 0 = off)]\n"
+    "                 [--max-moment V (haf methods: largest volume moment about the closing "
+    "line, m^4, default 2.5e-5; 0 = off)] [--balance-radius R (m, default 0.12)]\n"
     "                 [--gripper YAML (default config/grippers/generic_8cm.yaml)]\n"
     "                 [--views 1|2 (default 1)] [--camera side|head (default side)] "
     "[--max-failures N (default 2)]\n"
@@ -279,6 +281,12 @@ int cmdBench(const Args& a) {
   if (!(centering.min_seen >= 0.0)) throw UsageError("--min-seen must be >= 0 m");
   if (!(centering.max_shift >= 0.0)) throw UsageError("--center-shift must be >= 0 m");
   if (!(centering.drop > 0.0)) throw UsageError("--center-drop must be > 0 m");
+  BalanceParameters balance;  // the detector's balance check, for the haf methods
+  balance.max_moment = a.real("max-moment", balance.max_moment);
+  if (!(balance.max_moment >= 0.0)) throw UsageError("--max-moment must be >= 0 m^4");
+  balance.radius = a.real("balance-radius", balance.radius);
+  if (!(balance.radius > 0.0 && balance.radius <= 1.0))
+    throw UsageError("--balance-radius must be in (0, 1] m");
   std::vector<std::shared_ptr<const GraspMethod>> methods;
   bool files = false;
   for (const auto& m : a.methods) {
@@ -295,7 +303,7 @@ int cmdBench(const Args& a) {
         methods.push_back(std::make_shared<HafMethod>(
             a.get("model", std::string(HAF_SOURCE_DIR) + "/data/model"), m,
             m == "haf-full" ? "full" : "top", judge.gripper().max_opening, centering,
-            a.flags.count("no-sensor-origin") == 0));
+            a.flags.count("no-sensor-origin") == 0, balance));
       } catch (const std::exception& e) {
         throw SimError(SimErrorCode::kDetector,
                        std::string("cannot load the HAF model: ") + e.what());

@@ -1,0 +1,84 @@
+#include "haf_grasp/core/grasp_balance.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace haf_grasp;
+
+namespace {
+
+// One point per 1 cm cell centre (integer cm) over x in [x0, x1], y in [y0, y1] cm, at height z.
+void slab(std::vector<Eigen::Vector3f>& pts, int x0, int x1, int y0, int y1, float z) {
+  for (int x = x0; x <= x1; ++x)
+    for (int y = y0; y <= y1; ++y) pts.emplace_back(0.01f * x, 0.01f * y, z);
+}
+
+Grasp topGrasp(const Eigen::Vector3d& closing, double z = 0.04) {
+  Grasp g;
+  g.center = Vec3(0, 0, z);
+  g.approach = Vec3(0, 0, -1);
+  g.closing = closing;
+  g.opening_width = 0.08;
+  return g;
+}
+
+}  // namespace
+
+// A slab 4 cm high, 4 cm wide (y -2..2 cm), from x = -5 to 11 cm: 17 x 5 cells of 1 cm^2.
+// Volume 85 * 1e-4 * 0.04 = 3.4e-4 m^3; its centre is at x = 3 cm, so closing across it (y)
+// at x = 0 holds it with a moment of 3.4e-4 * 0.03 = 1.02e-5 m^4 (lever 3 cm).
+TEST(GraspBalance, MomentIsTheColumnsVolumeTimesTheirLeverAboutTheClosingLine) {
+  std::vector<Eigen::Vector3f> pts;
+  slab(pts, -5, 11, -2, 2, 0.04f);
+  slab(pts, -15, 15, -12, -4, 0.0f);  // the table, below min_height
+  BalanceParameters p;
+  p.max_moment = 1.0e-5;
+  const BalanceCheck b = checkBalance(pts, topGrasp(Vec3(0, 1, 0)), p);
+  EXPECT_NEAR(3.4e-4, b.volume, 1e-9);
+  EXPECT_NEAR(1.02e-5, b.moment, 1e-10);
+  EXPECT_NEAR(0.03, b.lever(), 1e-6);
+  EXPECT_EQ(BalanceOutcome::kUnbalanced, b.outcome);
+  p.max_moment = 1.1e-5;
+  EXPECT_EQ(BalanceOutcome::kBalanced, checkBalance(pts, topGrasp(Vec3(0, 1, 0)), p).outcome);
+  // Closing the other way round: the lever's sign flips, not its size.
+  EXPECT_NEAR(-1.02e-5, checkBalance(pts, topGrasp(Vec3(0, -1, 0)), p).moment, 1e-10);
+  // Closing along the slab: the slab is symmetric about the closing line (y = 0).
+  EXPECT_NEAR(0.0, checkBalance(pts, topGrasp(Vec3(1, 0, 0)), p).moment, 1e-12);
+  // Off.
+  p.max_moment = 0.0;
+  EXPECT_EQ(BalanceOutcome::kOff, checkBalance(pts, topGrasp(Vec3(0, 1, 0)), p).outcome);
+}
+
+// Only the surface connected to the grasp, without a step, within the radius, is the object.
+TEST(GraspBalance, ANeighbourBeyondAStepOrOutsideTheRadiusIsNotTheObject) {
+  std::vector<Eigen::Vector3f> pts;
+  slab(pts, -5, 11, -2, 2, 0.04f);
+  BalanceParameters p;
+  const double alone = checkBalance(pts, topGrasp(Vec3(0, 1, 0)), p).moment;
+  // A 10 cm box touching the slab's end (x = 12..15 cm): a 6 cm step.
+  std::vector<Eigen::Vector3f> tall = pts;
+  slab(tall, 12, 15, -2, 2, 0.10f);
+  EXPECT_NEAR(alone, checkBalance(tall, topGrasp(Vec3(0, 1, 0)), p).moment, 1e-12);
+  // The same box 4.5 cm high is one surface with the slab, but the 12 cm disc holds only its
+  // cell (12, 0) cm (12^2 + 1^2 > 12^2): the moment grows by 0.045 * 1e-4 * 0.12.
+  std::vector<Eigen::Vector3f> low = pts;
+  slab(low, 12, 15, -2, 2, 0.045f);
+  EXPECT_NEAR(alone + 0.045 * 1e-4 * 0.12, checkBalance(low, topGrasp(Vec3(0, 1, 0)), p).moment,
+              1e-12);
+  // A gap of an empty cell separates surfaces even at the same height.
+  std::vector<Eigen::Vector3f> apart = pts;
+  slab(apart, -20, -7, -2, 2, 0.04f);
+  EXPECT_NEAR(alone, checkBalance(apart, topGrasp(Vec3(0, 1, 0)), p).moment, 1e-12);
+}
+
+TEST(GraspBalance, NothingAsHighAsTheGraspNearItsCentreIsNoSurface) {
+  std::vector<Eigen::Vector3f> pts;
+  slab(pts, 3, 11, -2, 2, 0.04f);  // starts 3 cm from the centre
+  EXPECT_EQ(BalanceOutcome::kNoSurface,
+            checkBalance(pts, topGrasp(Vec3(0, 1, 0)), BalanceParameters()).outcome);
+  // A centre cell far below the grasp's height is not its surface either (the table).
+  slab(pts, -2, 2, -2, 2, 0.012f);
+  EXPECT_EQ(BalanceOutcome::kNoSurface,
+            checkBalance(pts, topGrasp(Vec3(0, 1, 0)), BalanceParameters()).outcome);
+}
