@@ -54,8 +54,12 @@ BalanceCheck checkBalance(const std::vector<Eigen::Vector3f>& points, const Gras
   const std::vector<float> h = surfaceGrid(points, cx, cy, n, p);
   const auto at = [&](int r, int c) { return static_cast<std::size_t>(r) * side + c; };
   const double r2 = (p.radius / p.cell_size) * (p.radius / p.cell_size);
+  const double cx_u = grasp.closing.x(), cy_u = grasp.closing.y();
+  const double w = p.half_width > 0.0 ? p.half_width / p.cell_size + 1e-9
+                                      : std::numeric_limits<double>::infinity();
   const auto inDisc = [&](int r, int c) {
-    return double(r - n) * (r - n) + double(c - n) * (c - n) <= r2;
+    const double x = c - n, y = r - n;
+    return x * x + y * y <= r2 && std::abs(x * cx_u + y * cy_u) <= w;
   };
 
   std::vector<unsigned char> seen(h.size(), 0);

@@ -50,11 +50,14 @@ TEST(GraspBalance, MomentIsTheColumnsVolumeTimesTheirLeverAboutTheClosingLine) {
   EXPECT_EQ(BalanceOutcome::kOff, checkBalance(pts, topGrasp(Vec3(0, 1, 0)), p).outcome);
 }
 
-// Only the surface connected to the grasp, without a step, within the radius, is the object.
+// Only the surface connected to the grasp, without a step, within the radius (and the
+// half-width along the closing axis), is the object.
 TEST(GraspBalance, ANeighbourBeyondAStepOrOutsideTheRadiusIsNotTheObject) {
   std::vector<Eigen::Vector3f> pts;
   slab(pts, -5, 11, -2, 2, 0.04f);
-  BalanceParameters p;
+  BalanceParameters p;  // a disc of 12 cm
+  p.radius = 0.12;
+  p.half_width = 0.0;
   const double alone = checkBalance(pts, topGrasp(Vec3(0, 1, 0)), p).moment;
   // A 10 cm box touching the slab's end (x = 12..15 cm): a 6 cm step.
   std::vector<Eigen::Vector3f> tall = pts;
@@ -66,6 +69,15 @@ TEST(GraspBalance, ANeighbourBeyondAStepOrOutsideTheRadiusIsNotTheObject) {
   slab(low, 12, 15, -2, 2, 0.045f);
   EXPECT_NEAR(alone + 0.045 * 1e-4 * 0.12, checkBalance(low, topGrasp(Vec3(0, 1, 0)), p).moment,
               1e-12);
+  // Within 1 cm along the closing axis (y) only the slab's rows y = -1..1 cm count:
+  // 17 x 3 cells, 2.04e-4 m^3 at the same 3 cm lever.
+  BalanceParameters strip = p;
+  strip.half_width = 0.01;
+  EXPECT_NEAR(2.04e-4 * 0.03, checkBalance(pts, topGrasp(Vec3(0, 1, 0)), strip).moment, 1e-12);
+  // Closing along x, the strip is x = -1..1 cm: 3 x 5 cells, symmetric about y = 0.
+  const BalanceCheck across = checkBalance(pts, topGrasp(Vec3(1, 0, 0)), strip);
+  EXPECT_NEAR(15 * 1e-4 * 0.04, across.volume, 1e-10);
+  EXPECT_NEAR(0.0, across.moment, 1e-12);
   // A gap of an empty cell separates surfaces even at the same height.
   std::vector<Eigen::Vector3f> apart = pts;
   slab(apart, -20, -7, -2, 2, 0.04f);

@@ -789,6 +789,9 @@ TEST(GraspDetector, BadBalanceParametersAreNamed) {
   b.radius = 5.0;
   EXPECT_EQ("balance.radius must be <= 1 m", message(b));
   b = BalanceParameters();
+  b.half_width = -0.01;
+  EXPECT_EQ("balance.half_width must be >= 0 m", message(b));
+  b = BalanceParameters();
   b.min_height = INFINITY;
   EXPECT_EQ("balance.min_height must be finite", message(b));
 }

@@ -24,7 +24,12 @@ struct BalanceParameters {
   /// Times density and g it is the torque the pads must resist: 2.5e-5 m^4 is 0.25 N m for
   /// water's density (README, "Grasp balance": measured on the training objects)
   double max_moment = 2.5e-5;
-  double radius = 0.12;      ///< [m] the grasped surface is looked for this far from the centre
+  /// [m] the grasped surface is looked for this far from the centre (the lever's reach: a
+  /// lying bottle, a board) ...
+  double radius = 0.16;
+  /// [m] ... and at most this far along the closing axis (0: the whole disc): what lies beyond
+  /// the open fingers there is mostly a neighbour, and has no lever about the closing line
+  double half_width = 0.06;
   double cell_size = 0.01;   ///< [m] edge of the grid the surface is measured on
   double max_step = 0.015;   ///< [m] neighbouring cells differing more are different surfaces
   double min_height = 0.01;  ///< [m] cells lower than this above the table are the table
@@ -49,7 +54,8 @@ struct BalanceCheck {
 };
 
 /// Measures the surface @p grasp (table frame, like @p points) holds: a grid of cell_size
-/// cells, radius around the grasp centre, each the highest point above min_height in it; from
+/// cells, each the highest point above min_height in it, those within radius of the grasp
+/// centre and half_width of it along the closing axis (the region); from
 /// the cells within one cell of the centre at most max_step below the centre's height, the
 /// cells reached through neighbours (4-connected) differing by at most max_step. The moment is
 /// sum(height * cell area * d), d the cell centre's signed horizontal distance from the closing

@@ -45,7 +45,8 @@ const char* kUsage =
     "                 [--max-cross-slope S (haf methods: steepest grasped surface across the "
     "closing line, rise/run, default 1; 0 = off)]\n"
     "                 [--max-moment V (haf methods: largest volume moment about the closing "
-    "line, m^4, default 2.5e-5; 0 = off)] [--balance-radius R (m, default 0.12)]\n"
+    "line, m^4, default 2.5e-5; 0 = off)] [--balance-radius R (m, default 0.16)] "
+    "[--balance-half-width W (default 0.06)]\n"
     "                 [--gripper YAML (default config/grippers/generic_8cm.yaml)]\n"
     "                 [--views 1|2 (default 1)] [--camera side|head (default side)] "
     "[--max-failures N (default 2)]\n"
@@ -287,6 +288,8 @@ int cmdBench(const Args& a) {
   balance.radius = a.real("balance-radius", balance.radius);
   if (!(balance.radius > 0.0 && balance.radius <= 1.0))
     throw UsageError("--balance-radius must be in (0, 1] m");
+  balance.half_width = a.real("balance-half-width", balance.half_width);
+  if (!(balance.half_width >= 0.0)) throw UsageError("--balance-half-width must be >= 0 m");
   std::vector<std::shared_ptr<const GraspMethod>> methods;
   bool files = false;
   for (const auto& m : a.methods) {
