@@ -107,7 +107,11 @@ TEST(GraspDetector, ResultsDoNotDependOnThreadCount) {
 
 TEST(GraspDetector, TableFitInCameraFrameGivesTheSameGraspInTheWorld) {
   const auto world = boxScene(0.025, 0.07, 0.07, 0.0);
-  const DetectionResult ref = detector().detect(world);
+  // The model ranks grasps near the box's ends first; the balance check (tested on its own)
+  // leaves those out, and the next ones are nearly tied across rolls: off here.
+  DetectorParameters p = DetectorParameters::top();
+  p.balance.max_moment = 0.0;
+  const DetectionResult ref = detector(p).detect(world);
   ASSERT_FALSE(ref.grasps.empty());
   // A camera 0.8 m away looking down at 50 deg: camera_from_world.
   Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
@@ -122,7 +126,6 @@ TEST(GraspDetector, TableFitInCameraFrameGivesTheSameGraspInTheWorld) {
     cam.push_back(pcl::PointXYZ(static_cast<float>(q.x()), static_cast<float>(q.y()),
                                 static_cast<float>(q.z())));
   }
-  DetectorParameters p = DetectorParameters::top();
   p.fit_table = true;
   const DetectionResult r = detector(p).detect(cam);
   ASSERT_FALSE(r.grasps.empty());
@@ -194,6 +197,9 @@ TEST(GraspDetector, BadInputIsAnErrorNotAnEmptyResult) {
 TEST(GraspDetector, ProgressReportsEveryHypothesisOnce) {
   DetectorParameters p = DetectorParameters::top();
   p.threads = 2;
+  // The progress reports the best pick before the final checks; the box's best picks are near
+  // its ends, which the balance check leaves out, so it is off to compare the two.
+  p.balance.max_moment = 0.0;
   std::vector<int> done;
   double last_best = 0.0;
   const std::thread::id caller = std::this_thread::get_id();
