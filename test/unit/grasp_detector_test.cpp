@@ -61,6 +61,16 @@ GraspDetector detector(DetectorParameters p = DetectorParameters::top()) {
   return GraspDetector::fromModelDir(kModelDir, p);
 }
 
+// validate()'s message for @p p, or "accepted".
+std::string validationMessage(const DetectorParameters& p) {
+  try {
+    p.validate();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
 }  // namespace
 
 TEST(GraspDetector, RotatedBoxIsGraspedAcrossItsShortSide) {
@@ -612,12 +622,7 @@ TEST(GraspDetector, BadCenteringParametersAreNamed) {
   auto message = [](const CenteringParameters& c) {
     DetectorParameters p;
     p.centering = c;
-    try {
-      p.validate();
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
+    return validationMessage(p);
   };
   CenteringParameters c;
   EXPECT_EQ("accepted", message(c));
@@ -773,12 +778,7 @@ TEST(GraspDetector, BadBalanceParametersAreNamed) {
   auto message = [](const BalanceParameters& b) {
     DetectorParameters p;
     p.balance = b;
-    try {
-      p.validate();
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
+    return validationMessage(p);
   };
   BalanceParameters b;
   EXPECT_EQ("accepted", message(b));
