@@ -302,6 +302,8 @@ void DetectorParameters::validate() const {
   for (double v : {bp.radius, bp.cell_size, bp.max_step})
     if (!(v > 0.0 && std::isfinite(v))) bad("balance.radius, cell_size and max_step must be > 0 m");
   if (!(bp.radius <= 1.0)) bad("balance.radius must be <= 1 m");
+  if (!(bp.radius <= 200.0 * bp.cell_size))  // the grid has (2 radius / cell_size + 1)^2 cells
+    bad("balance.radius must be <= 200 cell_size");
   if (!(bp.half_width >= 0.0 && std::isfinite(bp.half_width)))
     bad("balance.half_width must be >= 0 m");
   if (!std::isfinite(bp.min_height)) bad("balance.min_height must be finite");

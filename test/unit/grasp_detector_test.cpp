@@ -795,6 +795,9 @@ TEST(GraspDetector, BadBalanceParametersAreNamed) {
   b.radius = 5.0;
   EXPECT_EQ("balance.radius must be <= 1 m", message(b));
   b = BalanceParameters();
+  b.cell_size = 1e-6;  // a 320 000 x 320 000 grid
+  EXPECT_EQ("balance.radius must be <= 200 cell_size", message(b));
+  b = BalanceParameters();
   b.half_width = -0.01;
   EXPECT_EQ("balance.half_width must be >= 0 m", message(b));
   b = BalanceParameters();
