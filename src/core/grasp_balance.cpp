@@ -57,7 +57,7 @@ BalanceCheck checkBalance(const std::vector<Eigen::Vector3f>& points, const Gras
   const double cx_u = grasp.closing.x(), cy_u = grasp.closing.y();
   const double w = p.half_width > 0.0 ? p.half_width / p.cell_size + 1e-9
                                       : std::numeric_limits<double>::infinity();
-  const auto inDisc = [&](int r, int c) {
+  const auto inRegion = [&](int r, int c) {
     const double x = c - n, y = r - n;
     return x * x + y * y <= r2 && std::abs(x * cx_u + y * cy_u) <= w;
   };
@@ -89,7 +89,7 @@ BalanceCheck checkBalance(const std::vector<Eigen::Vector3f>& points, const Gras
     out.moment += v * (dx * ux + dy * uy);
     for (const auto& s : kStep) {
       const int rr = r + s[0], cc = c + s[1];
-      if (rr < 0 || cc < 0 || rr >= side || cc >= side || !inDisc(rr, cc)) continue;
+      if (rr < 0 || cc < 0 || rr >= side || cc >= side || !inRegion(rr, cc)) continue;
       const std::size_t j = at(rr, cc);
       if (seen[j] || h[j] == kEmpty || std::abs(h[j] - h[i]) > p.max_step) continue;
       seen[j] = 1;
