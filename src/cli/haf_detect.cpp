@@ -39,7 +39,8 @@ const char* kUsageText =
     "                  [--max-time S] [--threshold Q] [--threads N] [--min-height M] "
     "[--flat-height M] "
     "[--center-shift M] [--center-drop M] [--min-reach M] [--no-prefilter]\n"
-    "                  [--sensor-origin X Y Z | --no-sensor-origin] [--max-moment V]";
+    "                  [--sensor-origin X Y Z | --no-sensor-origin] [--max-moment V] "
+    "[--max-tilt-lever L]";
 
 using cli::number;
 
@@ -53,7 +54,7 @@ int run(const std::vector<std::string>& args) {
   double max_time = p.max_time, threshold = 0.0, min_height = p.min_center_height;
   double flat_height = p.flat_object_height;
   CenteringParameters centering = p.centering;
-  double max_moment = p.balance.max_moment;
+  double max_moment = p.balance.max_moment, max_tilt_lever = p.balance.max_tilt_lever;
   bool use_prefilter = true;
   // The sensor's position, input frame: the origin of a camera-frame cloud (a camera pose file
   // or --fit-table), --sensor-origin for a table-frame one; unknown otherwise.
@@ -113,6 +114,9 @@ int run(const std::vector<std::string>& args) {
     } else if (a == "--max-moment") {
       max_moment = number(a, value());
       if (!(max_moment >= 0.0)) throw UsageError("--max-moment must be >= 0 m^4");
+    } else if (a == "--max-tilt-lever") {
+      max_tilt_lever = number(a, value());
+      if (!(max_tilt_lever >= 0.0)) throw UsageError("--max-tilt-lever must be >= 0 m");
     } else if (a == "--sensor-origin") {
       Eigen::Vector3f s;
       for (int k = 0; k < 3; ++k) s[k] = static_cast<float>(number(a, value()));
@@ -153,6 +157,7 @@ int run(const std::vector<std::string>& args) {
   p.flat_object_height = flat_height;
   p.centering = centering;
   p.balance.max_moment = max_moment;
+  p.balance.max_tilt_lever = max_tilt_lever;
   p.use_prefilter = use_prefilter;
   if (!pose_path.empty()) {
     p.table_from_input_set = true;
@@ -181,7 +186,8 @@ int run(const std::vector<std::string>& args) {
                 << " left out: the fingers cannot reach down or are not seen, --min-reach";
     if (result.grasps_unbalanced > 0)
       std::cerr << "; " << result.grasps_unbalanced
-                << " left out: the object would turn about the closing line, --max-moment";
+                << " left out: the object would turn out of the fingers, --max-moment, "
+                   "--max-tilt-lever";
     std::cerr << ")\n";
     return kNoGrasp;
   }

@@ -307,6 +307,8 @@ void DetectorParameters::validate() const {
   if (!(bp.half_width >= 0.0 && std::isfinite(bp.half_width)))
     bad("balance.half_width must be >= 0 m");
   if (!std::isfinite(bp.min_height)) bad("balance.min_height must be finite");
+  if (!(bp.max_tilt_lever >= 0.0 && std::isfinite(bp.max_tilt_lever)))
+    bad("balance.max_tilt_lever must be >= 0 m");
   if (threads < 0) bad("threads must be >= 0");
   if (table_from_input_set) {
     const Eigen::Matrix3d r = table_from_input.linear();
@@ -661,8 +663,8 @@ DetectionResult GraspDetector::detect(const pcl::PointCloud<pcl::PointXYZ>& clou
       ++result.grasps_unreachable;
       continue;
     }
-    if (checkBalance(prep.points, centred, params_.balance).outcome ==
-        BalanceOutcome::kUnbalanced) {
+    const BalanceOutcome balance = checkBalance(prep.points, centred, params_.balance).outcome;
+    if (balance == BalanceOutcome::kUnbalanced || balance == BalanceOutcome::kTipping) {
       ++result.grasps_unbalanced;
       continue;
     }

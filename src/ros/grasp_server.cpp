@@ -50,6 +50,7 @@ GraspServerConfig toConfig(const ServerParameters& p) {
   c.center_drop = p.center_drop;
   c.min_finger_reach = p.min_finger_reach;
   c.max_moment = p.max_moment;
+  c.max_tilt_lever = p.max_tilt_lever;
   c.sensor_at_cloud_origin = p.sensor_at_cloud_origin;
   c.max_opening_width = p.max_opening_width;
   c.threads = p.threads;
@@ -80,6 +81,7 @@ ServerParameters fromConfig(const GraspServerConfig& c, ServerParameters p) {
   p.center_drop = c.center_drop;
   p.min_finger_reach = c.min_finger_reach;
   p.max_moment = c.max_moment;
+  p.max_tilt_lever = c.max_tilt_lever;
   p.sensor_at_cloud_origin = c.sensor_at_cloud_origin;
   p.max_opening_width = c.max_opening_width;
   p.threads = c.threads;
@@ -141,6 +143,7 @@ DetectorParameters detectorParameters(const CalcGraspsGoal& goal, const ServerPa
   p.centering.drop = sp.center_drop;
   p.centering.min_reach = sp.min_finger_reach;
   p.balance.max_moment = sp.max_moment;
+  p.balance.max_tilt_lever = sp.max_tilt_lever;
   p.max_opening_width = sp.max_opening_width;
   p.threads = sp.threads;
   try {
@@ -393,7 +396,8 @@ GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
            "sensor_at_cloud_origin)";
     if (out.detection.grasps_unbalanced > 0)
       s << ", " << out.detection.grasps_unbalanced
-        << " grasps left out: the object would turn about the closing line (max_moment)";
+        << " grasps left out: the object would turn out of the fingers (max_moment, "
+           "max_tilt_lever)";
     s << ")";
     r.message = s.str();
   } catch (const Abort& e) {

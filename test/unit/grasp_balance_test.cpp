@@ -45,8 +45,9 @@ TEST(GraspBalance, MomentIsTheColumnsVolumeTimesTheirLeverAboutTheClosingLine) {
   EXPECT_NEAR(-1.02e-5, checkBalance(pts, topGrasp(Vec3(0, -1, 0)), p).moment, 1e-10);
   // Closing along the slab: the slab is symmetric about the closing line (y = 0).
   EXPECT_NEAR(0.0, checkBalance(pts, topGrasp(Vec3(1, 0, 0)), p).moment, 1e-12);
-  // Off.
+  // Off (both checks).
   p.max_moment = 0.0;
+  p.max_tilt_lever = 0.0;
   EXPECT_EQ(BalanceOutcome::kOff, checkBalance(pts, topGrasp(Vec3(0, 1, 0)), p).outcome);
 }
 
@@ -82,6 +83,39 @@ TEST(GraspBalance, ANeighbourBeyondAStepOrOutsideTheRadiusIsNotTheObject) {
   std::vector<Eigen::Vector3f> apart = pts;
   slab(apart, -20, -7, -2, 2, 0.04f);
   EXPECT_NEAR(alone, checkBalance(apart, topGrasp(Vec3(0, 1, 0)), p).moment, 1e-12);
+}
+
+// A wall 3 cm thick (x -1..1 cm), 2 cm high, from y = -1 to 15 cm: 3 x 17 cells. Taken at
+// y = 0 with the fingers closing along it (y), its columns' centroid is 7 cm along the closing
+// axis: it reaches around a finger, beyond the 4 cm limit, and tips. The disc counts the whole
+// wall; the 6 cm strip of the moment check would have stopped at y = 6 cm (centroid 2.5 cm).
+TEST(GraspBalance, ASurfaceCentredBeyondTheFingersAlongTheClosingAxisTips) {
+  std::vector<Eigen::Vector3f> pts;
+  slab(pts, -1, 1, -1, 15, 0.02f);
+  BalanceParameters p;
+  p.max_tilt_lever = 0.04;
+  const BalanceCheck along = checkBalance(pts, topGrasp(Vec3(0, 1, 0), 0.02), p);
+  EXPECT_NEAR(0.07, along.tilt_lever, 1e-6);
+  EXPECT_EQ(BalanceOutcome::kTipping, along.outcome);
+  EXPECT_NEAR(-0.07, checkBalance(pts, topGrasp(Vec3(0, -1, 0), 0.02), p).tilt_lever, 1e-6);
+  // Closing across the wall: centred along the closing axis; its moment about the closing line
+  // (3 x 17 x 1e-4 x 0.02 = 1.02e-4 m^3 at 7 cm, (r x -z) . x = -r_y: -7.14e-6 m^4) is below
+  // max_moment.
+  const BalanceCheck across = checkBalance(pts, topGrasp(Vec3(1, 0, 0), 0.02), p);
+  EXPECT_NEAR(0.0, across.tilt_lever, 1e-9);
+  EXPECT_NEAR(-7.14e-6, across.moment, 1e-10);
+  EXPECT_EQ(BalanceOutcome::kBalanced, across.outcome);
+  // A larger limit, or the tilt check off (the moment check still runs).
+  p.max_tilt_lever = 0.08;
+  EXPECT_EQ(BalanceOutcome::kBalanced, checkBalance(pts, topGrasp(Vec3(0, 1, 0), 0.02), p).outcome);
+  p.max_tilt_lever = 0.0;
+  const BalanceCheck off = checkBalance(pts, topGrasp(Vec3(0, 1, 0), 0.02), p);
+  EXPECT_EQ(BalanceOutcome::kBalanced, off.outcome);
+  EXPECT_EQ(0.0, off.tilt_lever);
+  // The moment check off, the tilt check on: still tips.
+  p.max_tilt_lever = 0.04;
+  p.max_moment = 0.0;
+  EXPECT_EQ(BalanceOutcome::kTipping, checkBalance(pts, topGrasp(Vec3(0, 1, 0), 0.02), p).outcome);
 }
 
 TEST(GraspBalance, NothingAsHighAsTheGraspNearItsCentreIsNoSurface) {

@@ -47,6 +47,8 @@ const char* kUsage =
     "                 [--max-moment V (haf methods: largest volume moment about the closing "
     "line, m^4, default 2.5e-5; 0 = off)] [--balance-radius R (m, default 0.16)] "
     "[--balance-half-width W (default 0.06)]\n"
+    "                 [--max-tilt-lever L (haf methods: farthest the grasped surface's centroid "
+    "may lie from the grasp along the closing axis, m, default 0.04; 0 = off)]\n"
     "                 [--gripper YAML (default config/grippers/generic_8cm.yaml)]\n"
     "                 [--views 1|2 (default 1)] [--camera side|head (default side)] "
     "[--max-failures N (default 2)]\n"
@@ -290,6 +292,8 @@ int cmdBench(const Args& a) {
     throw UsageError("--balance-radius must be in (0, 1] m");
   balance.half_width = a.real("balance-half-width", balance.half_width);
   if (!(balance.half_width >= 0.0)) throw UsageError("--balance-half-width must be >= 0 m");
+  balance.max_tilt_lever = a.real("max-tilt-lever", balance.max_tilt_lever);
+  if (!(balance.max_tilt_lever >= 0.0)) throw UsageError("--max-tilt-lever must be >= 0 m");
   std::vector<std::shared_ptr<const GraspMethod>> methods;
   bool files = false;
   for (const auto& m : a.methods) {
