@@ -40,7 +40,8 @@ const char* kUsageText =
     "[--flat-height M] "
     "[--center-shift M] [--center-drop M] [--min-reach M] [--no-prefilter]\n"
     "                  [--sensor-origin X Y Z | --no-sensor-origin] [--max-moment V] "
-    "[--max-tilt-lever L]";
+    "[--max-tilt-lever L]\n"
+    "                  [--search-score-offset V]";
 
 using cli::number;
 
@@ -55,6 +56,7 @@ int run(const std::vector<std::string>& args) {
   double flat_height = p.flat_object_height;
   CenteringParameters centering = p.centering;
   double max_moment = p.balance.max_moment, max_tilt_lever = p.balance.max_tilt_lever;
+  double search_score_offset = p.search_score_offset;
   bool use_prefilter = true;
   // The sensor's position, input frame: the origin of a camera-frame cloud (a camera pose file
   // or --fit-table), --sensor-origin for a table-frame one; unknown otherwise.
@@ -117,6 +119,8 @@ int run(const std::vector<std::string>& args) {
     } else if (a == "--max-tilt-lever") {
       max_tilt_lever = number(a, value());
       if (!(max_tilt_lever >= 0.0)) throw UsageError("--max-tilt-lever must be >= 0 m");
+    } else if (a == "--search-score-offset") {
+      search_score_offset = number(a, value());  // finite
     } else if (a == "--sensor-origin") {
       Eigen::Vector3f s;
       for (int k = 0; k < 3; ++k) s[k] = static_cast<float>(number(a, value()));
@@ -158,6 +162,7 @@ int run(const std::vector<std::string>& args) {
   p.centering = centering;
   p.balance.max_moment = max_moment;
   p.balance.max_tilt_lever = max_tilt_lever;
+  p.search_score_offset = search_score_offset;
   p.use_prefilter = use_prefilter;
   if (!pose_path.empty()) {
     p.table_from_input_set = true;

@@ -307,6 +307,7 @@ void DetectorParameters::validate() const {
   if (!(bp.half_width >= 0.0 && std::isfinite(bp.half_width)))
     bad("balance.half_width must be >= 0 m");
   if (!std::isfinite(bp.min_height)) bad("balance.min_height must be finite");
+  if (!std::isfinite(search_score_offset)) bad("search_score_offset must be finite");
   if (!(bp.max_tilt_lever >= 0.0 && std::isfinite(bp.max_tilt_lever)))
     bad("balance.max_tilt_lever must be >= 0 m");
   if (threads < 0) bad("threads must be >= 0");
@@ -647,8 +648,14 @@ DetectionResult GraspDetector::detect(const pcl::PointCloud<pcl::PointXYZ>& clou
     result.windows_classified += windows[i];
     for (std::size_t k = 0; k < picks[i].size(); ++k) all.push_back({&picks[i][k], i, k});
   }
-  std::sort(all.begin(), all.end(), [](const Ranked& a, const Ranked& b) {
-    if (a.g->score != b.g->score) return a.g->score > b.g->score;
+  const auto rankScore = [&](const Ranked& r) {
+    const Hypothesis& h = hyps[r.hyp];
+    const bool vertical_open = h.tilt == 0.0 && h.width_fraction == 1.0;
+    return r.g->score + (vertical_open ? 0.0 : params_.search_score_offset);
+  };
+  std::sort(all.begin(), all.end(), [&](const Ranked& a, const Ranked& b) {
+    const double sa = rankScore(a), sb = rankScore(b);
+    if (sa != sb) return sa > sb;
     if (a.hyp != b.hyp) return a.hyp < b.hyp;
     return a.pick < b.pick;
   });

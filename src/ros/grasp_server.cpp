@@ -51,6 +51,7 @@ GraspServerConfig toConfig(const ServerParameters& p) {
   c.min_finger_reach = p.min_finger_reach;
   c.max_moment = p.max_moment;
   c.max_tilt_lever = p.max_tilt_lever;
+  c.search_score_offset = p.search_score_offset;
   c.sensor_at_cloud_origin = p.sensor_at_cloud_origin;
   c.max_opening_width = p.max_opening_width;
   c.threads = p.threads;
@@ -82,6 +83,7 @@ ServerParameters fromConfig(const GraspServerConfig& c, ServerParameters p) {
   p.min_finger_reach = c.min_finger_reach;
   p.max_moment = c.max_moment;
   p.max_tilt_lever = c.max_tilt_lever;
+  p.search_score_offset = c.search_score_offset;
   p.sensor_at_cloud_origin = c.sensor_at_cloud_origin;
   p.max_opening_width = c.max_opening_width;
   p.threads = c.threads;
@@ -144,6 +146,7 @@ DetectorParameters detectorParameters(const CalcGraspsGoal& goal, const ServerPa
   p.centering.min_reach = sp.min_finger_reach;
   p.balance.max_moment = sp.max_moment;
   p.balance.max_tilt_lever = sp.max_tilt_lever;
+  p.search_score_offset = sp.search_score_offset;
   p.max_opening_width = sp.max_opening_width;
   p.threads = sp.threads;
   try {

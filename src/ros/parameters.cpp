@@ -50,6 +50,8 @@ void ServerParameters::validate() const {
   inRange("min_finger_reach", min_finger_reach, lo.min_finger_reach, hi.min_finger_reach, " m");
   inRange("max_moment", max_moment, lo.max_moment, hi.max_moment, " m^4");
   inRange("max_tilt_lever", max_tilt_lever, lo.max_tilt_lever, hi.max_tilt_lever, " m");
+  inRange("search_score_offset", search_score_offset, lo.search_score_offset,
+          hi.search_score_offset);
   inRange("max_opening_width", max_opening_width, lo.max_opening_width, hi.max_opening_width, " m");
   inRange("threads", threads, lo.threads, hi.threads);
   inRange("marker_grippers", markers.grippers, lo.marker_grippers, hi.marker_grippers);
@@ -78,6 +80,7 @@ ServerParameters ServerParameters::read(const ros::NodeHandle& pnh, ParamReader*
   r.get("min_finger_reach", p.min_finger_reach);
   r.get("max_moment", p.max_moment);
   r.get("max_tilt_lever", p.max_tilt_lever);
+  r.get("search_score_offset", p.search_score_offset);
   r.get("sensor_at_cloud_origin", p.sensor_at_cloud_origin);
   r.get("max_opening_width", p.max_opening_width);
   r.get("threads", p.threads);

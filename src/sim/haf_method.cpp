@@ -9,7 +9,8 @@ namespace sim {
 
 HafMethod::HafMethod(const std::string& model_dir, std::string name, const std::string& profile,
                      double max_opening, const CenteringParameters& centering,
-                     bool use_sensor_origin, const BalanceParameters& balance)
+                     bool use_sensor_origin, const BalanceParameters& balance,
+                     std::optional<double> search_score_offset)
     : name_(std::move(name)) {
   if (profile != "top" && profile != "full")
     throw std::invalid_argument("HafMethod: unknown profile '" + profile + "' (top, full)");
@@ -19,6 +20,7 @@ HafMethod::HafMethod(const std::string& model_dir, std::string name, const std::
   params.threads = 1;
   params.centering = centering;
   params.balance = balance;
+  if (search_score_offset) params.search_score_offset = *search_score_offset;
   if (max_opening > 0.0) params.max_opening_width = max_opening;
   const DetectorModels models = DetectorModels::load(model_dir, params.use_prefilter);
   fused_detector_ = std::make_unique<GraspDetector>(models, params);

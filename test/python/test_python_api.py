@@ -188,6 +188,19 @@ def test_balance_parameter_matches_the_cli_option():
         detector("top").detect(read_pcd(path), max_tilt_lever=-1.0)
 
 
+def test_search_score_offset_matches_the_cli_option():
+    # The full search ranks tilted and narrowed grasps 20 lower by default; 0 is the raw ranking,
+    # in Python as in haf_detect --search-score-offset
+    path = shared_cloud("pcd1.pcd")
+    assert detector("full").parameters["search_score_offset"] == pytest.approx(-20.0)
+    for offset in ("0", "-20"):
+        cli = haf_detect(path, "--profile", "full", "--top", "5", "--search-score-offset", offset)
+        result = detector("full").detect(read_pcd(path), top_k=5, search_score_offset=float(offset))
+        assert_same_grasps(cli, result)
+    with pytest.raises(ValueError, match="search_score_offset"):
+        detector("full").detect(read_pcd(path), search_score_offset=float("nan"))
+
+
 def test_sensor_origin_matches_the_cli_option():
     # A sensor 80 cm in front of the table and 60 cm up: zones it does not see into are left out,
     # in Python as in haf_detect --sensor-origin; without it an empty zone is free.

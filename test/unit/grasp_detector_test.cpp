@@ -489,6 +489,49 @@ TEST(GraspDetector, SearchModelClassifiesTheTiltedAndNarrowedHypotheses) {
   }
 }
 
+// search_score_offset moves the tilted and narrowed grasps as a block in the final ranking and
+// nothing else: with every pick returned, -1000 puts every vertical, fully open grasp first and
+// +1000 every other one, each family in its own order of the raw ranking (0), the returned
+// grasps and their scores the same.
+TEST(GraspDetector, SearchScoreOffsetRanksTheSearchHypothesesAsABlock) {
+  const auto scene = boxScene(0.025, 0.075, 0.06, 0.0);
+  DetectorParameters p = DetectorParameters::full();
+  p.top_k = 10000;
+  auto run = [&](double offset) {
+    p.search_score_offset = offset;
+    return detector(p).detect(scene).grasps;
+  };
+  const auto vertical = [](const Grasp& g) { return g.tilt == 0.0 && g.width_fraction == 1.0; };
+  const auto family = [&](const std::vector<Grasp>& gs, bool v) {
+    std::vector<Grasp> out;
+    for (const Grasp& g : gs)
+      if (vertical(g) == v) out.push_back(g);
+    return out;
+  };
+  const auto same = [](const std::vector<Grasp>& a, const std::vector<Grasp>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (!a[i].center.isApprox(b[i].center, 1e-12) || a[i].score != b[i].score ||
+          a[i].roll != b[i].roll || a[i].tilt != b[i].tilt)
+        return false;
+    return true;
+  };
+  const std::vector<Grasp> raw = run(0.0), low = run(-1000.0), high = run(1000.0);
+  const std::size_t nv = family(raw, true).size(), ns = family(raw, false).size();
+  ASSERT_GT(nv, 0u);
+  ASSERT_GT(ns, 0u);
+  ASSERT_EQ(raw.size(), low.size());
+  ASSERT_EQ(raw.size(), high.size());
+  for (std::size_t i = 0; i < low.size(); ++i) EXPECT_EQ(vertical(low[i]), i < nv) << i;
+  for (std::size_t i = 0; i < high.size(); ++i) EXPECT_EQ(vertical(high[i]), i >= ns) << i;
+  for (const auto* r : {&low, &high})
+    for (bool v : {true, false}) EXPECT_TRUE(same(family(*r, v), family(raw, v))) << v;
+  // The default: a search grasp is ranked as if it scored 20 less.
+  EXPECT_EQ(-20.0, DetectorParameters().search_score_offset);
+  p.search_score_offset = NAN;
+  EXPECT_EQ("search_score_offset must be finite", validationMessage(p));
+}
+
 // fromModelDir takes <dir>/search/ as the search model when it is there, and names a broken file.
 TEST(GraspDetector, ModelFolderSearchSubfolderIsLoadedOrRefusedByName) {
   EXPECT_EQ(detector().searchFeatures() == nullptr,

@@ -150,6 +150,8 @@ TEST(HafDetectCli, BadInputGivesOneLineAndDistinctExitCode) {
       {box + " --max-tilt-lever -0.01", 2},
       {box + " --max-tilt-lever inf", 2},
       {box + " --max-tilt-lever", 2},
+      {box + " --search-score-offset nan", 2},
+      {box + " --search-score-offset", 2},
       {box + " --sensor-origin 0 0", 2},
       {box + " --sensor-origin 0 0 x", 2},
       {box + " --sensor-origin 0 0 inf", 2},

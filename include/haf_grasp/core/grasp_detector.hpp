@@ -71,6 +71,13 @@ struct DetectorParameters {
   double flat_object_height = 0.01;
   double flat_object_prominence = 0.01;  ///< [m]
   double max_opening_width = 0.10;       ///< [m] fully open gripper the model was trained for
+  /// Added, for the final ranking only, to the score of a grasp from a tilted or narrowed
+  /// hypothesis (the `full` search's; the search model classifies them when the folder has
+  /// one). The two models' eq. 5 values are not calibrated against each other, and the judge
+  /// holds vertical, fully open grasps far more often (README, "Ranking the full search"):
+  /// -20 lets a tilted or narrowed grasp come first only where no vertical one scores within 20
+  /// of it. The returned scores stay eq. 5 values; 0 = one ranking of the raw scores.
+  double search_score_offset = -20.0;
   /// The returned grasps move along their closing axis to the middle of the object between
   /// their fingers (centerGrasp(); centering.max_shift = 0: the window centres, as the paper),
   /// and grasps whose open fingers cannot reach centering.min_reach down are left out, the next

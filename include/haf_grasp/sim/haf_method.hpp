@@ -6,6 +6,7 @@
 #include "haf_grasp/sim/grasp_method.hpp"
 
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace haf_grasp {
@@ -24,14 +25,16 @@ class HafMethod : public GraspMethod {
   /// detector's default. @p centering: the detector's grasp centring (its defaults).
   /// @p use_sensor_origin: on a one-view cloud the camera's position is the sensor's, so
   /// finger zones must be seen (DetectorParameters::use_sensor_origin); fused views never.
-  /// @p balance: the detector's balance check (its defaults).
+  /// @p balance: the detector's balance check (its defaults). @p search_score_offset: the
+  /// detector's ranking offset of tilted and narrowed grasps (unset: its default).
   /// @throw std::runtime_error naming the model file and the problem; std::invalid_argument
   ///        for an unknown profile or a negative opening.
   explicit HafMethod(const std::string& model_dir, std::string name = "haf",
                      const std::string& profile = "top", double max_opening = 0.0,
                      const CenteringParameters& centering = CenteringParameters(),
                      bool use_sensor_origin = true,
-                     const BalanceParameters& balance = BalanceParameters());
+                     const BalanceParameters& balance = BalanceParameters(),
+                     std::optional<double> search_score_offset = std::nullopt);
   ~HafMethod() override;
   std::string name() const override { return name_; }
   /// The cloud is passed in the world (table) frame, z up, table at z = 0, NaNs removed.

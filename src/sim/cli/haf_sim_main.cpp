@@ -49,6 +49,8 @@ const char* kUsage =
     "[--balance-half-width W (default 0.06)]\n"
     "                 [--max-tilt-lever L (haf methods: farthest the grasped surface's centroid "
     "may lie from the grasp along the closing axis, m, default 0.04; 0 = off)]\n"
+    "                 [--search-score-offset V (haf-full: added to tilted and narrowed grasps' "
+    "scores for the ranking, default -20; 0 = one ranking of the raw scores)]\n"
     "                 [--gripper YAML (default config/grippers/generic_8cm.yaml)]\n"
     "                 [--views 1|2 (default 1)] [--camera side|head (default side)] "
     "[--max-failures N (default 2)]\n"
@@ -294,6 +296,8 @@ int cmdBench(const Args& a) {
   if (!(balance.half_width >= 0.0)) throw UsageError("--balance-half-width must be >= 0 m");
   balance.max_tilt_lever = a.real("max-tilt-lever", balance.max_tilt_lever);
   if (!(balance.max_tilt_lever >= 0.0)) throw UsageError("--max-tilt-lever must be >= 0 m");
+  std::optional<double> search_offset;  // haf methods: the detector's default unless given
+  if (a.has("search-score-offset")) search_offset = a.real("search-score-offset", 0.0);
   std::vector<std::shared_ptr<const GraspMethod>> methods;
   bool files = false;
   for (const auto& m : a.methods) {
@@ -310,7 +314,7 @@ int cmdBench(const Args& a) {
         methods.push_back(std::make_shared<HafMethod>(
             a.get("model", std::string(HAF_SOURCE_DIR) + "/data/model"), m,
             m == "haf-full" ? "full" : "top", judge.gripper().max_opening, centering,
-            a.flags.count("no-sensor-origin") == 0, balance));
+            a.flags.count("no-sensor-origin") == 0, balance, search_offset));
       } catch (const std::exception& e) {
         throw SimError(SimErrorCode::kDetector,
                        std::string("cannot load the HAF model: ") + e.what());
