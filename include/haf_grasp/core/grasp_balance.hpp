@@ -46,7 +46,7 @@ struct BalanceParameters {
 };
 
 enum class BalanceOutcome {
-  kBalanced,    ///< |moment| <= max_moment
+  kBalanced,    ///< |moment| <= max_moment and |tilt_lever| <= max_tilt_lever (those on)
   kOff,         ///< max_moment = 0 and max_tilt_lever = 0
   kNoSurface,   ///< no cell near the centre is as high as the grasp (nothing to measure)
   kUnbalanced,  ///< the object would turn about the closing line
