@@ -226,8 +226,10 @@ class Defaults(unittest.TestCase):
         self.assertEqual(sorted(done), done)
         self.assertEqual(r.hypotheses_total, fbs[-1].hypotheses_total)
         self.assertEqual(r.hypotheses_done, fbs[-1].hypotheses_done)
+        # during the search the best eq. 5 value only grows; the last message is the returned
+        # best grasp's, which the final ranking (search_score_offset) and checks may put lower
         best = [f.best_score for f in fbs]
-        self.assertEqual(sorted(best), best)
+        self.assertEqual(sorted(best[:-1]), best[:-1])
         self.assertAlmostEqual(r.grasps[0].score, best[-1], places=4)
 
     # ---- approach_planner, robot_driver ----

@@ -481,7 +481,9 @@ TEST(GraspServer, FeedbackDuringTheSearch) {
     }
     if (i > 0) {
       EXPECT_GT(f.progress, fbs[i - 1].progress) << "feedback " << i;
-      EXPECT_GE(f.best_score, fbs[i - 1].best_score) << "feedback " << i;
+      // The search's best eq. 5 value only grows; the last message is the returned best grasp's,
+      // which the final ranking (search_score_offset) and checks may have put below it.
+      if (i + 1 < fbs.size()) EXPECT_GE(f.best_score, fbs[i - 1].best_score) << "feedback " << i;
     }
   }
   EXPECT_GE(intermediate, 5) << fbs.size() << " feedback messages";
