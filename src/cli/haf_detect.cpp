@@ -40,7 +40,7 @@ const char* kUsageText =
     "[--flat-height M] "
     "[--center-shift M] [--center-drop M] [--min-reach M] [--no-prefilter]\n"
     "                  [--sensor-origin X Y Z | --no-sensor-origin] [--max-moment V] "
-    "[--max-tilt-lever L]\n"
+    "[--max-tilt-fraction F]\n"
     "                  [--search-score-offset V]";
 
 using cli::number;
@@ -55,7 +55,7 @@ int run(const std::vector<std::string>& args) {
   double max_time = p.max_time, threshold = 0.0, min_height = p.min_center_height;
   double flat_height = p.flat_object_height;
   CenteringParameters centering = p.centering;
-  double max_moment = p.balance.max_moment, max_tilt_lever = p.balance.max_tilt_lever;
+  double max_moment = p.balance.max_moment, max_tilt_fraction = p.balance.max_tilt_fraction;
   double search_score_offset = p.search_score_offset;
   bool use_prefilter = true;
   // The sensor's position, input frame: the origin of a camera-frame cloud (a camera pose file
@@ -116,9 +116,9 @@ int run(const std::vector<std::string>& args) {
     } else if (a == "--max-moment") {
       max_moment = number(a, value());
       if (!(max_moment >= 0.0)) throw UsageError("--max-moment must be >= 0 m^4");
-    } else if (a == "--max-tilt-lever") {
-      max_tilt_lever = number(a, value());
-      if (!(max_tilt_lever >= 0.0)) throw UsageError("--max-tilt-lever must be >= 0 m");
+    } else if (a == "--max-tilt-fraction") {
+      max_tilt_fraction = number(a, value());
+      if (!(max_tilt_fraction >= 0.0)) throw UsageError("--max-tilt-fraction must be >= 0");
     } else if (a == "--search-score-offset") {
       search_score_offset = number(a, value());  // finite
     } else if (a == "--sensor-origin") {
@@ -161,7 +161,7 @@ int run(const std::vector<std::string>& args) {
   p.flat_object_height = flat_height;
   p.centering = centering;
   p.balance.max_moment = max_moment;
-  p.balance.max_tilt_lever = max_tilt_lever;
+  p.balance.max_tilt_fraction = max_tilt_fraction;
   p.search_score_offset = search_score_offset;
   p.use_prefilter = use_prefilter;
   if (!pose_path.empty()) {
@@ -192,7 +192,7 @@ int run(const std::vector<std::string>& args) {
     if (result.grasps_unbalanced > 0)
       std::cerr << "; " << result.grasps_unbalanced
                 << " left out: the object would turn out of the fingers, --max-moment, "
-                   "--max-tilt-lever";
+                   "--max-tilt-fraction";
     std::cerr << ")\n";
     return kNoGrasp;
   }

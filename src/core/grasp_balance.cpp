@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace haf_grasp {
 
@@ -23,6 +24,16 @@ const char* toString(BalanceOutcome o) {
 }
 
 namespace {
+
+// [m] the gripper's full opening, from a grasp's opening and the fraction of it that is
+double fullOpening(const Grasp& g) {
+  const double full = g.width_fraction > 0.0 ? g.opening_width / g.width_fraction : 0.0;
+  if (!(full > 0.0 && std::isfinite(full)))
+    throw std::invalid_argument(
+        "checkBalance: the tilt check needs the grasp's opening (opening_width / width_fraction "
+        "> 0 m)");
+  return full;
+}
 
 constexpr float kEmpty = -std::numeric_limits<float>::infinity();
 
@@ -89,7 +100,8 @@ Fill fillFrom(const std::vector<float>& h, int n, const std::vector<int>& seeds,
 BalanceCheck checkBalance(const std::vector<Eigen::Vector3f>& points, const Grasp& grasp,
                           const BalanceParameters& p) {
   BalanceCheck out;
-  if (p.max_moment <= 0.0 && p.max_tilt_lever <= 0.0) return out;
+  if (p.max_moment <= 0.0 && p.max_tilt_fraction <= 0.0) return out;
+  if (p.max_tilt_fraction > 0.0) fullOpening(grasp);  // a grasp without an opening: refused now
   const int n = std::max(1, static_cast<int>(std::ceil(p.radius / p.cell_size)));
   const int side = 2 * n + 1;
   const std::vector<float> h = surfaceGrid(points, grasp.center.x(), grasp.center.y(), n, p);
@@ -126,10 +138,11 @@ BalanceCheck checkBalance(const std::vector<Eigen::Vector3f>& points, const Gras
     }
   }
   out.outcome = BalanceOutcome::kBalanced;
-  if (p.max_tilt_lever > 0.0) {
+  if (p.max_tilt_fraction > 0.0) {
     const Fill disc = fillFrom(h, n, seeds, grasp, p, inDisc);
     out.tilt_lever = disc.volume > 0.0 ? disc.along / disc.volume : 0.0;
-    if (std::abs(out.tilt_lever) > p.max_tilt_lever) out.outcome = BalanceOutcome::kTipping;
+    out.tilt_limit = p.max_tilt_fraction * fullOpening(grasp);
+    if (std::abs(out.tilt_lever) > out.tilt_limit) out.outcome = BalanceOutcome::kTipping;
   }
   return out;
 }

@@ -308,8 +308,8 @@ void DetectorParameters::validate() const {
     bad("balance.half_width must be >= 0 m");
   if (!std::isfinite(bp.min_height)) bad("balance.min_height must be finite");
   if (!std::isfinite(search_score_offset)) bad("search_score_offset must be finite");
-  if (!(bp.max_tilt_lever >= 0.0 && std::isfinite(bp.max_tilt_lever)))
-    bad("balance.max_tilt_lever must be >= 0 m");
+  if (!(bp.max_tilt_fraction >= 0.0 && std::isfinite(bp.max_tilt_fraction)))
+    bad("balance.max_tilt_fraction must be >= 0");
   if (threads < 0) bad("threads must be >= 0");
   if (table_from_input_set) {
     const Eigen::Matrix3d r = table_from_input.linear();

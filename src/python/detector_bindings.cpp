@@ -46,7 +46,7 @@ std::vector<std::string> detectorParameterNames() {
   std::vector<std::string> n = detectorFields().names();
   for (const char* k : {"rolls", "tilts", "width_fractions", "search_center", "search_size",
                         "max_time", "quality_threshold", "table_from_input", "center_max_shift",
-                        "center_drop", "min_finger_reach", "max_moment", "max_tilt_lever"})
+                        "center_drop", "min_finger_reach", "max_moment", "max_tilt_fraction"})
     n.emplace_back(k);
   return n;
 }
@@ -85,8 +85,8 @@ bool setSpecial(DetectorParameters& p, const std::string& key, const py::handle&
     p.centering.min_reach = py::cast<double>(v);
   } else if (key == "max_moment") {  // DetectorParameters::balance
     p.balance.max_moment = py::cast<double>(v);
-  } else if (key == "max_tilt_lever") {
-    p.balance.max_tilt_lever = py::cast<double>(v);
+  } else if (key == "max_tilt_fraction") {
+    p.balance.max_tilt_fraction = py::cast<double>(v);
   } else if (key == "table_from_input") {
     p.table_from_input_set = !v.is_none();
     p.table_from_input =
@@ -123,7 +123,7 @@ py::dict detectorParameterDict(const DetectorParameters& p) {
   d["center_drop"] = p.centering.drop;
   d["min_finger_reach"] = p.centering.min_reach;
   d["max_moment"] = p.balance.max_moment;
-  d["max_tilt_lever"] = p.balance.max_tilt_lever;
+  d["max_tilt_fraction"] = p.balance.max_tilt_fraction;
   d["table_from_input"] =
       p.table_from_input_set ? py::cast(Eigen::Matrix4d(p.table_from_input.matrix())) : py::none();
   return d;

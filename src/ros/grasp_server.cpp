@@ -50,7 +50,7 @@ GraspServerConfig toConfig(const ServerParameters& p) {
   c.center_drop = p.center_drop;
   c.min_finger_reach = p.min_finger_reach;
   c.max_moment = p.max_moment;
-  c.max_tilt_lever = p.max_tilt_lever;
+  c.max_tilt_fraction = p.max_tilt_fraction;
   c.search_score_offset = p.search_score_offset;
   c.sensor_at_cloud_origin = p.sensor_at_cloud_origin;
   c.max_opening_width = p.max_opening_width;
@@ -82,7 +82,7 @@ ServerParameters fromConfig(const GraspServerConfig& c, ServerParameters p) {
   p.center_drop = c.center_drop;
   p.min_finger_reach = c.min_finger_reach;
   p.max_moment = c.max_moment;
-  p.max_tilt_lever = c.max_tilt_lever;
+  p.max_tilt_fraction = c.max_tilt_fraction;
   p.search_score_offset = c.search_score_offset;
   p.sensor_at_cloud_origin = c.sensor_at_cloud_origin;
   p.max_opening_width = c.max_opening_width;
@@ -145,7 +145,7 @@ DetectorParameters detectorParameters(const CalcGraspsGoal& goal, const ServerPa
   p.centering.drop = sp.center_drop;
   p.centering.min_reach = sp.min_finger_reach;
   p.balance.max_moment = sp.max_moment;
-  p.balance.max_tilt_lever = sp.max_tilt_lever;
+  p.balance.max_tilt_fraction = sp.max_tilt_fraction;
   p.search_score_offset = sp.search_score_offset;
   p.max_opening_width = sp.max_opening_width;
   p.threads = sp.threads;
@@ -400,7 +400,7 @@ GraspServer::Outcome GraspServer::calculate(const CalcGraspsGoal& goal,
     if (out.detection.grasps_unbalanced > 0)
       s << ", " << out.detection.grasps_unbalanced
         << " grasps left out: the object would turn out of the fingers (max_moment, "
-           "max_tilt_lever)";
+           "max_tilt_fraction)";
     s << ")";
     r.message = s.str();
   } catch (const Abort& e) {

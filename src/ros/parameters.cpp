@@ -49,7 +49,7 @@ void ServerParameters::validate() const {
   inRange("center_drop", center_drop, lo.center_drop, hi.center_drop, " m");
   inRange("min_finger_reach", min_finger_reach, lo.min_finger_reach, hi.min_finger_reach, " m");
   inRange("max_moment", max_moment, lo.max_moment, hi.max_moment, " m^4");
-  inRange("max_tilt_lever", max_tilt_lever, lo.max_tilt_lever, hi.max_tilt_lever, " m");
+  inRange("max_tilt_fraction", max_tilt_fraction, lo.max_tilt_fraction, hi.max_tilt_fraction);
   inRange("search_score_offset", search_score_offset, lo.search_score_offset,
           hi.search_score_offset);
   inRange("max_opening_width", max_opening_width, lo.max_opening_width, hi.max_opening_width, " m");
@@ -79,7 +79,7 @@ ServerParameters ServerParameters::read(const ros::NodeHandle& pnh, ParamReader*
   r.get("center_drop", p.center_drop);
   r.get("min_finger_reach", p.min_finger_reach);
   r.get("max_moment", p.max_moment);
-  r.get("max_tilt_lever", p.max_tilt_lever);
+  r.get("max_tilt_fraction", p.max_tilt_fraction);
   r.get("search_score_offset", p.search_score_offset);
   r.get("sensor_at_cloud_origin", p.sensor_at_cloud_origin);
   r.get("max_opening_width", p.max_opening_width);

@@ -173,19 +173,19 @@ def test_balance_parameter_matches_the_cli_option():
     # haf_detect; with the check off none is left out
     path = shared_cloud("pcd10.pcd")
     assert detector("top").parameters["max_moment"] == pytest.approx(2.5e-5)
-    assert detector("top").parameters["max_tilt_lever"] == pytest.approx(0.04)
+    assert detector("top").parameters["max_tilt_fraction"] == pytest.approx(0.5)
     cli = haf_detect(path, "--top", "10")
     result = detector("top").detect(read_pcd(path), top_k=10)
     assert_same_grasps(cli, result)
     assert result.grasps_unbalanced == cli["grasps_unbalanced"] > 0
-    off = haf_detect(path, "--top", "10", "--max-moment", "0", "--max-tilt-lever", "0")
-    result = detector("top").detect(read_pcd(path), top_k=10, max_moment=0.0, max_tilt_lever=0.0)
+    off = haf_detect(path, "--top", "10", "--max-moment", "0", "--max-tilt-fraction", "0")
+    result = detector("top").detect(read_pcd(path), top_k=10, max_moment=0.0, max_tilt_fraction=0.0)
     assert_same_grasps(off, result)
     assert result.grasps_unbalanced == 0 and off["grasps_unbalanced"] == 0
     with pytest.raises(ValueError, match="max_moment"):
         detector("top").detect(read_pcd(path), max_moment=-1.0)
-    with pytest.raises(ValueError, match="max_tilt_lever"):
-        detector("top").detect(read_pcd(path), max_tilt_lever=-1.0)
+    with pytest.raises(ValueError, match="max_tilt_fraction"):
+        detector("top").detect(read_pcd(path), max_tilt_fraction=-1.0)
 
 
 def test_search_score_offset_matches_the_cli_option():

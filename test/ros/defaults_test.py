@@ -101,7 +101,7 @@ class Defaults(unittest.TestCase):
         self.assertAlmostEqual(0.005, c['center_drop'])
         self.assertAlmostEqual(0.03, c['min_finger_reach'])
         self.assertAlmostEqual(2.5e-5, c['max_moment'], places=12)
-        self.assertAlmostEqual(0.04, c['max_tilt_lever'], places=12)
+        self.assertAlmostEqual(0.5, c['max_tilt_fraction'], places=12)
         self.assertAlmostEqual(-20.0, c['search_score_offset'])
         self.assertFalse(c['sensor_at_cloud_origin'])
         self.assertTrue(c['use_prefilter'])

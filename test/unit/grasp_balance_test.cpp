@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <vector>
 
 using namespace haf_grasp;
 
@@ -47,7 +49,7 @@ TEST(GraspBalance, MomentIsTheColumnsVolumeTimesTheirLeverAboutTheClosingLine) {
   EXPECT_NEAR(0.0, checkBalance(pts, topGrasp(Vec3(1, 0, 0)), p).moment, 1e-12);
   // Off (both checks).
   p.max_moment = 0.0;
-  p.max_tilt_lever = 0.0;
+  p.max_tilt_fraction = 0.0;
   EXPECT_EQ(BalanceOutcome::kOff, checkBalance(pts, topGrasp(Vec3(0, 1, 0)), p).outcome);
 }
 
@@ -87,15 +89,17 @@ TEST(GraspBalance, ANeighbourBeyondAStepOrOutsideTheRadiusIsNotTheObject) {
 
 // A wall 3 cm thick (x -1..1 cm), 2 cm high, from y = -1 to 15 cm: 3 x 17 cells. Taken at
 // y = 0 with the fingers closing along it (y), its columns' centroid is 7 cm along the closing
-// axis: it reaches around a finger, beyond the 4 cm limit, and tips. The disc counts the whole
-// wall; the 6 cm strip of the moment check would have stopped at y = 6 cm (centroid 2.5 cm).
+// axis: it reaches around a finger, beyond the limit (half the 8 cm opening: 4 cm), and tips. The
+// disc counts the whole wall; the 6 cm strip of the moment check would have stopped at y = 6 cm
+// (centroid 2.5 cm).
 TEST(GraspBalance, ASurfaceCentredBeyondTheFingersAlongTheClosingAxisTips) {
   std::vector<Eigen::Vector3f> pts;
   slab(pts, -1, 1, -1, 15, 0.02f);
   BalanceParameters p;
-  p.max_tilt_lever = 0.04;
+  p.max_tilt_fraction = 0.5;
   const BalanceCheck along = checkBalance(pts, topGrasp(Vec3(0, 1, 0), 0.02), p);
   EXPECT_NEAR(0.07, along.tilt_lever, 1e-6);
+  EXPECT_NEAR(0.04, along.tilt_limit, 1e-12);
   EXPECT_EQ(BalanceOutcome::kTipping, along.outcome);
   EXPECT_NEAR(-0.07, checkBalance(pts, topGrasp(Vec3(0, -1, 0), 0.02), p).tilt_lever, 1e-6);
   // Closing across the wall: centred along the closing axis; its moment about the closing line
@@ -105,17 +109,43 @@ TEST(GraspBalance, ASurfaceCentredBeyondTheFingersAlongTheClosingAxisTips) {
   EXPECT_NEAR(0.0, across.tilt_lever, 1e-9);
   EXPECT_NEAR(-7.14e-6, across.moment, 1e-10);
   EXPECT_EQ(BalanceOutcome::kBalanced, across.outcome);
-  // A larger limit, or the tilt check off (the moment check still runs).
-  p.max_tilt_lever = 0.08;
+  // The limit scales with the gripper's full opening: 7 cm is within half a 16 cm opening,
+  // and within half of it for a grasp narrowed to half of it (8 cm, width fraction 0.5).
+  Grasp wide = topGrasp(Vec3(0, 1, 0), 0.02);
+  wide.opening_width = 0.16;
+  EXPECT_EQ(BalanceOutcome::kBalanced, checkBalance(pts, wide, p).outcome);
+  wide.opening_width = 0.08;
+  wide.width_fraction = 0.5;
+  const BalanceCheck narrowed = checkBalance(pts, wide, p);
+  EXPECT_NEAR(0.08, narrowed.tilt_limit, 1e-12);
+  EXPECT_EQ(BalanceOutcome::kBalanced, narrowed.outcome);
+  // A larger fraction, or the tilt check off (the moment check still runs).
+  p.max_tilt_fraction = 1.0;
   EXPECT_EQ(BalanceOutcome::kBalanced, checkBalance(pts, topGrasp(Vec3(0, 1, 0), 0.02), p).outcome);
-  p.max_tilt_lever = 0.0;
+  p.max_tilt_fraction = 0.0;
   const BalanceCheck off = checkBalance(pts, topGrasp(Vec3(0, 1, 0), 0.02), p);
   EXPECT_EQ(BalanceOutcome::kBalanced, off.outcome);
   EXPECT_EQ(0.0, off.tilt_lever);
   // The moment check off, the tilt check on: still tips.
-  p.max_tilt_lever = 0.04;
+  p.max_tilt_fraction = 0.5;
   p.max_moment = 0.0;
   EXPECT_EQ(BalanceOutcome::kTipping, checkBalance(pts, topGrasp(Vec3(0, 1, 0), 0.02), p).outcome);
+}
+
+// The tilt limit is a fraction of the grasp's full opening: a grasp without one is refused
+// with a reason (not measured against a 0 m limit, which would tip everything).
+TEST(GraspBalance, TheTiltCheckRefusesAGraspWithoutAnOpening) {
+  std::vector<Eigen::Vector3f> pts;
+  slab(pts, -2, 2, -2, 2, 0.04f);
+  Grasp g = topGrasp(Vec3(0, 1, 0));
+  g.opening_width = 0.0;
+  EXPECT_THROW(checkBalance(pts, g, BalanceParameters()), std::invalid_argument);
+  g.opening_width = 0.08;
+  g.width_fraction = 0.0;
+  EXPECT_THROW(checkBalance(pts, g, BalanceParameters()), std::invalid_argument);
+  BalanceParameters moment_only;
+  moment_only.max_tilt_fraction = 0.0;
+  EXPECT_EQ(BalanceOutcome::kBalanced, checkBalance(pts, g, moment_only).outcome);
 }
 
 TEST(GraspBalance, NothingAsHighAsTheGraspNearItsCentreIsNoSurface) {

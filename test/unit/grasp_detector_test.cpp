@@ -121,7 +121,7 @@ TEST(GraspDetector, TableFitInCameraFrameGivesTheSameGraspInTheWorld) {
   // leaves those out, and the next ones are nearly tied across rolls: off here.
   DetectorParameters p = DetectorParameters::top();
   p.balance.max_moment = 0.0;
-  p.balance.max_tilt_lever = 0.0;
+  p.balance.max_tilt_fraction = 0.0;
   const DetectionResult ref = detector(p).detect(world);
   ASSERT_FALSE(ref.grasps.empty());
   // A camera 0.8 m away looking down at 50 deg: camera_from_world.
@@ -211,7 +211,7 @@ TEST(GraspDetector, ProgressReportsEveryHypothesisOnce) {
   // The progress reports the best pick before the final checks; the box's best picks are near
   // its ends, which the balance check leaves out, so it is off to compare the two.
   p.balance.max_moment = 0.0;
-  p.balance.max_tilt_lever = 0.0;
+  p.balance.max_tilt_fraction = 0.0;
   std::vector<int> done;
   double last_best = 0.0;
   const std::thread::id caller = std::this_thread::get_id();
@@ -802,7 +802,7 @@ TEST(GraspDetector, GraspsTheObjectWouldTurnOutOfAreLeftOut) {
     return n;
   };
   p.balance.max_moment = 0.0;
-  p.balance.max_tilt_lever = 0.0;
+  p.balance.max_tilt_fraction = 0.0;
   const DetectionResult off = detector(p).detect(cloud);
   ASSERT_FALSE(off.grasps.empty());
   EXPECT_EQ(0, off.grasps_unbalanced);
@@ -850,10 +850,10 @@ TEST(GraspDetector, BadBalanceParametersAreNamed) {
   b.min_height = INFINITY;
   EXPECT_EQ("balance.min_height must be finite", message(b));
   b = BalanceParameters();
-  b.max_tilt_lever = 0.0;
+  b.max_tilt_fraction = 0.0;
   EXPECT_EQ("accepted", message(b));
-  b.max_tilt_lever = -0.01;
-  EXPECT_EQ("balance.max_tilt_lever must be >= 0 m", message(b));
-  b.max_tilt_lever = NAN;
-  EXPECT_EQ("balance.max_tilt_lever must be >= 0 m", message(b));
+  b.max_tilt_fraction = -0.01;
+  EXPECT_EQ("balance.max_tilt_fraction must be >= 0", message(b));
+  b.max_tilt_fraction = NAN;
+  EXPECT_EQ("balance.max_tilt_fraction must be >= 0", message(b));
 }

@@ -21,7 +21,7 @@ namespace haf_grasp {
 
 struct BalanceParameters {
   /// [m^4] the largest |volume moment| about the closing line a grasp may hold; 0 = off (the
-  /// whole check is off when max_tilt_lever is 0 too).
+  /// whole check is off when max_tilt_fraction is 0 too).
   /// Times density and g it is the torque the pads must resist: 2.5e-5 m^4 is 0.25 N m for
   /// water's density (README, "Grasp balance": measured on the training objects)
   double max_moment = 2.5e-5;
@@ -34,20 +34,23 @@ struct BalanceParameters {
   double cell_size = 0.01;   ///< [m] edge of the grid the surface is measured on
   double max_step = 0.015;   ///< [m] neighbouring cells differing more are different surfaces
   double min_height = 0.01;  ///< [m] cells lower than this above the table are the table
-  /// [m] how far along the closing axis the grasped surface's centre (its columns' centroid,
-  /// on the whole disc: no half_width) may lie from the grasp centre; 0 = off. Beyond half the
-  /// opening (4 cm for the 8 cm gripper) the object reaches around a finger (a plate or a bowl
-  /// taken at its rim with the fingers closing radially, a bottle by a thin part of its head)
-  /// and hangs from the thin wall the pads clamp: the pads' friction couple against tipping
-  /// about the axis across the closing line is only as wide as that wall. A centroid, not a
-  /// moment, since a thin wall's weight is unknown: the same cut holds for a light cup's rim
-  /// within 4 cm and refuses the plate's (README, "Grasp balance")
-  double max_tilt_lever = 0.04;
+  /// how far along the closing axis the grasped surface's centre (its columns' centroid, on
+  /// the whole disc: no half_width) may lie from the grasp centre, as a fraction of the
+  /// gripper's full opening (the grasp's opening_width / width_fraction); 0 = off. At 0.5 the
+  /// centroid is at a finger (4 cm for the 8 cm gripper, 5 cm for the server's 10 cm): beyond
+  /// it the object reaches around the finger (a plate or a bowl taken at its rim with the
+  /// fingers closing radially, a bottle by a thin part of its head) and hangs from the thin
+  /// wall the pads clamp: the pads' friction couple against tipping about the axis across the
+  /// closing line is only as wide as that wall. A centroid, not a moment, since a thin wall's
+  /// weight is unknown: the same cut holds for a light cup's rim within the fingers and refuses
+  /// the plate's. Relative to the opening since the geometry is: an absolute 4 cm refused half
+  /// the rim grasps a 10 cm hand holds (README, "Grasp balance")
+  double max_tilt_fraction = 0.5;
 };
 
 enum class BalanceOutcome {
-  kBalanced,    ///< |moment| <= max_moment and |tilt_lever| <= max_tilt_lever (those on)
-  kOff,         ///< max_moment = 0 and max_tilt_lever = 0
+  kBalanced,    ///< |moment| <= max_moment and |tilt_lever| <= tilt_limit (those on)
+  kOff,         ///< max_moment = 0 and max_tilt_fraction = 0
   kNoSurface,   ///< no cell near the centre is as high as the grasp (nothing to measure)
   kUnbalanced,  ///< the object would turn about the closing line
   kTipping,     ///< the object would tip about the axis across the closing line
@@ -63,8 +66,10 @@ struct BalanceCheck {
   /// [m] moment / volume: the estimated centre of mass's distance from the closing line
   double lever() const { return volume > 0.0 ? moment / volume : 0.0; }
   /// [m] signed: the centroid of the columns on the whole disc along the closing axis, from
-  /// the grasp centre (0 unless the tilt check ran: max_tilt_lever > 0 and balanced)
+  /// the grasp centre (0 unless the tilt check ran: max_tilt_fraction > 0 and balanced)
   double tilt_lever = 0.0;
+  /// [m] max_tilt_fraction times the grasp's full opening (0 unless the tilt check ran)
+  double tilt_limit = 0.0;
 };
 
 /// Measures the surface @p grasp (table frame, like @p points) holds: a grid of cell_size
@@ -76,9 +81,10 @@ struct BalanceCheck {
 /// line (the lever of gravity about it: (r x -z) . closing). kUnbalanced if |moment| >
 /// max_moment. A neighbour touching the object at its height is counted with it (a pile's
 /// grasp is judged more strictly than the object alone); cells the sensor did not see are not.
-/// Then, if max_tilt_lever > 0, the same fill on the whole disc: a balanced grasp is kTipping
-/// if its columns' centroid lies more than max_tilt_lever from the grasp centre along the
-/// closing axis.
+/// Then, if max_tilt_fraction > 0, the same fill on the whole disc: a balanced grasp is kTipping
+/// if its columns' centroid lies more than max_tilt_fraction times the grasp's full opening
+/// (opening_width / width_fraction) from the grasp centre along the closing axis.
+/// Throws std::invalid_argument when the tilt check is on and the grasp has no opening width.
 BalanceCheck checkBalance(const std::vector<Eigen::Vector3f>& points, const Grasp& grasp,
                           const BalanceParameters& params);
 

@@ -77,8 +77,8 @@ struct ServerParameters {
   double center_max_shift = 0.02;      ///< [m] grasp centring along the closing axis (0 = off)
   double center_drop = 0.005;          ///< [m] centring: points this far below are not the object
   double min_finger_reach = 0.03;      ///< [m] the open fingers must get this far down (0 = off)
-  double max_moment = 2.5e-5;    ///< [m^4] balance: largest volume moment about the closing line
-  double max_tilt_lever = 0.04;  ///< [m] balance: farthest centroid along the closing axis
+  double max_moment = 2.5e-5;      ///< [m^4] balance: largest volume moment about the closing line
+  double max_tilt_fraction = 0.5;  ///< balance: farthest centroid along the closing axis / opening
   double search_score_offset = -20.0;  ///< full search: added to tilted/narrowed grasps' rank
   /// the origin of a goal's or topic's cloud frame is the sensor (a depth camera's frame):
   /// finger zones it does not see into are left out (DetectorParameters::use_sensor_origin);

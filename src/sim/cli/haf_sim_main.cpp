@@ -47,8 +47,9 @@ const char* kUsage =
     "                 [--max-moment V (haf methods: largest volume moment about the closing "
     "line, m^4, default 2.5e-5; 0 = off)] [--balance-radius R (m, default 0.16)] "
     "[--balance-half-width W (default 0.06)]\n"
-    "                 [--max-tilt-lever L (haf methods: farthest the grasped surface's centroid "
-    "may lie from the grasp along the closing axis, m, default 0.04; 0 = off)]\n"
+    "                 [--max-tilt-fraction F (haf methods: farthest the grasped surface's "
+    "centroid may lie from the grasp along the closing axis, as a fraction of the opening, "
+    "default 0.5; 0 = off)]\n"
     "                 [--search-score-offset V (haf-full: added to tilted and narrowed grasps' "
     "scores for the ranking, default -20; 0 = one ranking of the raw scores)]\n"
     "                 [--gripper YAML (default config/grippers/generic_8cm.yaml)]\n"
@@ -294,8 +295,8 @@ int cmdBench(const Args& a) {
     throw UsageError("--balance-radius must be in (0, 1] m");
   balance.half_width = a.real("balance-half-width", balance.half_width);
   if (!(balance.half_width >= 0.0)) throw UsageError("--balance-half-width must be >= 0 m");
-  balance.max_tilt_lever = a.real("max-tilt-lever", balance.max_tilt_lever);
-  if (!(balance.max_tilt_lever >= 0.0)) throw UsageError("--max-tilt-lever must be >= 0 m");
+  balance.max_tilt_fraction = a.real("max-tilt-fraction", balance.max_tilt_fraction);
+  if (!(balance.max_tilt_fraction >= 0.0)) throw UsageError("--max-tilt-fraction must be >= 0");
   std::optional<double> search_offset;  // haf methods: the detector's default unless given
   if (a.has("search-score-offset")) search_offset = a.real("search-score-offset", 0.0);
   std::vector<std::shared_ptr<const GraspMethod>> methods;
