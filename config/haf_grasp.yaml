@@ -26,7 +26,7 @@ center_max_shift: 0.02      # [m] grasps move up to this along their closing axi
 center_drop: 0.005          # [m] grasp centring: points this far below the grasp centre are not its object
 min_finger_reach: 0.03      # [m] grasps whose open fingers land on something less than this below the grasp centre (or above the table, if nearer) are left out; 0 = off
 max_moment: 2.5e-5         # [m^4] grasps holding the surface connected to them with a larger volume moment about the closing line are left out (the object would turn out of the fingers); 0 = off
-max_tilt_fraction: 0.5     # grasps whose connected surface is centred farther than this fraction of max_opening_width from them along the closing axis are left out (it reaches around a finger and tips: a plate or a bowl by its rim); 0.5 = at the finger; 0 = off
+max_tilt_fraction: 0.5     # grasps whose connected surface is centred farther than this fraction of their opening (max_opening_width, narrowed ones less) from them along the closing axis are left out (it reaches around a finger and tips: a plate or a bowl by its rim); 0.5 = at the finger; 0 = off
 search_score_offset: -20.0  # profile full: added, for the ranking only, to the scores of tilted or narrowed grasps (the judge holds vertical, fully open ones far more often); 0 = one ranking of the raw scores
 sensor_at_cloud_origin: false  # true for clouds in a camera frame: its origin is the sensor, and grasps whose finger zones it does not see into are left out
 max_opening_width: 0.10     # [m] fully open gripper (the model was trained for 0.10)

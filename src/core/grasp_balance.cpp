@@ -25,14 +25,12 @@ const char* toString(BalanceOutcome o) {
 
 namespace {
 
-// [m] the gripper's full opening, from a grasp's opening and the fraction of it that is
-double fullOpening(const Grasp& g) {
-  const double full = g.width_fraction > 0.0 ? g.opening_width / g.width_fraction : 0.0;
-  if (!(full > 0.0 && std::isfinite(full)))
+// [m] a grasp's opening (narrowed grasps: theirs, not the gripper's full one)
+double openingOf(const Grasp& g) {
+  if (!(g.opening_width > 0.0 && std::isfinite(g.opening_width)))
     throw std::invalid_argument(
-        "checkBalance: the tilt check needs the grasp's opening (opening_width / width_fraction "
-        "> 0 m)");
-  return full;
+        "checkBalance: the tilt check needs the grasp's opening_width > 0 m");
+  return g.opening_width;
 }
 
 constexpr float kEmpty = -std::numeric_limits<float>::infinity();
@@ -101,7 +99,7 @@ BalanceCheck checkBalance(const std::vector<Eigen::Vector3f>& points, const Gras
                           const BalanceParameters& p) {
   BalanceCheck out;
   if (p.max_moment <= 0.0 && p.max_tilt_fraction <= 0.0) return out;
-  if (p.max_tilt_fraction > 0.0) fullOpening(grasp);  // a grasp without an opening: refused now
+  if (p.max_tilt_fraction > 0.0) openingOf(grasp);  // a grasp without an opening: refused now
   const int n = std::max(1, static_cast<int>(std::ceil(p.radius / p.cell_size)));
   const int side = 2 * n + 1;
   const std::vector<float> h = surfaceGrid(points, grasp.center.x(), grasp.center.y(), n, p);
@@ -141,7 +139,7 @@ BalanceCheck checkBalance(const std::vector<Eigen::Vector3f>& points, const Gras
   if (p.max_tilt_fraction > 0.0) {
     const Fill disc = fillFrom(h, n, seeds, grasp, p, inDisc);
     out.tilt_lever = disc.volume > 0.0 ? disc.along / disc.volume : 0.0;
-    out.tilt_limit = p.max_tilt_fraction * fullOpening(grasp);
+    out.tilt_limit = p.max_tilt_fraction * openingOf(grasp);
     if (std::abs(out.tilt_lever) > out.tilt_limit) out.outcome = BalanceOutcome::kTipping;
   }
   return out;

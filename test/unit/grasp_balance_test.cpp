@@ -109,16 +109,17 @@ TEST(GraspBalance, ASurfaceCentredBeyondTheFingersAlongTheClosingAxisTips) {
   EXPECT_NEAR(0.0, across.tilt_lever, 1e-9);
   EXPECT_NEAR(-7.14e-6, across.moment, 1e-10);
   EXPECT_EQ(BalanceOutcome::kBalanced, across.outcome);
-  // The limit scales with the gripper's full opening: 7 cm is within half a 16 cm opening,
-  // and within half of it for a grasp narrowed to half of it (8 cm, width fraction 0.5).
+  // The limit scales with the grasp's opening: 7 cm is within half a 16 cm opening; a grasp
+  // narrowed to half the 8 cm opening (4 cm) has half the limit, 2 cm.
   Grasp wide = topGrasp(Vec3(0, 1, 0), 0.02);
   wide.opening_width = 0.16;
   EXPECT_EQ(BalanceOutcome::kBalanced, checkBalance(pts, wide, p).outcome);
-  wide.opening_width = 0.08;
-  wide.width_fraction = 0.5;
-  const BalanceCheck narrowed = checkBalance(pts, wide, p);
-  EXPECT_NEAR(0.08, narrowed.tilt_limit, 1e-12);
-  EXPECT_EQ(BalanceOutcome::kBalanced, narrowed.outcome);
+  Grasp narrowed = topGrasp(Vec3(0, 1, 0), 0.02);
+  narrowed.opening_width = 0.04;
+  narrowed.width_fraction = 0.5;
+  const BalanceCheck narrow = checkBalance(pts, narrowed, p);
+  EXPECT_NEAR(0.02, narrow.tilt_limit, 1e-12);
+  EXPECT_EQ(BalanceOutcome::kTipping, narrow.outcome);
   // A larger fraction, or the tilt check off (the moment check still runs).
   p.max_tilt_fraction = 1.0;
   EXPECT_EQ(BalanceOutcome::kBalanced, checkBalance(pts, topGrasp(Vec3(0, 1, 0), 0.02), p).outcome);
@@ -132,7 +133,7 @@ TEST(GraspBalance, ASurfaceCentredBeyondTheFingersAlongTheClosingAxisTips) {
   EXPECT_EQ(BalanceOutcome::kTipping, checkBalance(pts, topGrasp(Vec3(0, 1, 0), 0.02), p).outcome);
 }
 
-// The tilt limit is a fraction of the grasp's full opening: a grasp without one is refused
+// The tilt limit is a fraction of the grasp's opening: a grasp without one is refused
 // with a reason (not measured against a 0 m limit, which would tip everything).
 TEST(GraspBalance, TheTiltCheckRefusesAGraspWithoutAnOpening) {
   std::vector<Eigen::Vector3f> pts;
@@ -140,8 +141,7 @@ TEST(GraspBalance, TheTiltCheckRefusesAGraspWithoutAnOpening) {
   Grasp g = topGrasp(Vec3(0, 1, 0));
   g.opening_width = 0.0;
   EXPECT_THROW(checkBalance(pts, g, BalanceParameters()), std::invalid_argument);
-  g.opening_width = 0.08;
-  g.width_fraction = 0.0;
+  g.opening_width = NAN;
   EXPECT_THROW(checkBalance(pts, g, BalanceParameters()), std::invalid_argument);
   BalanceParameters moment_only;
   moment_only.max_tilt_fraction = 0.0;

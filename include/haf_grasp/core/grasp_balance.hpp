@@ -36,8 +36,8 @@ struct BalanceParameters {
   double min_height = 0.01;  ///< [m] cells lower than this above the table are the table
   /// how far along the closing axis the grasped surface's centre (its columns' centroid, on
   /// the whole disc: no half_width) may lie from the grasp centre, as a fraction of the
-  /// gripper's full opening (the grasp's opening_width / width_fraction); 0 = off. At 0.5 the
-  /// centroid is at a finger (4 cm for the 8 cm gripper, 5 cm for the server's 10 cm): beyond
+  /// grasp's opening (opening_width: a narrowed grasp's own); 0 = off. At 0.5 the centroid is
+  /// at a finger (4 cm for the 8 cm gripper open, 5 cm for the server's 10 cm): beyond
   /// it the object reaches around the finger (a plate or a bowl taken at its rim with the
   /// fingers closing radially, a bottle by a thin part of its head) and hangs from the thin
   /// wall the pads clamp: the pads' friction couple against tipping about the axis across the
@@ -68,7 +68,7 @@ struct BalanceCheck {
   /// [m] signed: the centroid of the columns on the whole disc along the closing axis, from
   /// the grasp centre (0 unless the tilt check ran: max_tilt_fraction > 0 and balanced)
   double tilt_lever = 0.0;
-  /// [m] max_tilt_fraction times the grasp's full opening (0 unless the tilt check ran)
+  /// [m] max_tilt_fraction times the grasp's opening (0 unless the tilt check ran)
   double tilt_limit = 0.0;
 };
 
@@ -82,8 +82,8 @@ struct BalanceCheck {
 /// max_moment. A neighbour touching the object at its height is counted with it (a pile's
 /// grasp is judged more strictly than the object alone); cells the sensor did not see are not.
 /// Then, if max_tilt_fraction > 0, the same fill on the whole disc: a balanced grasp is kTipping
-/// if its columns' centroid lies more than max_tilt_fraction times the grasp's full opening
-/// (opening_width / width_fraction) from the grasp centre along the closing axis.
+/// if its columns' centroid lies more than max_tilt_fraction times the grasp's opening_width
+/// from the grasp centre along the closing axis.
 /// Throws std::invalid_argument when the tilt check is on and the grasp has no opening width.
 BalanceCheck checkBalance(const std::vector<Eigen::Vector3f>& points, const Grasp& grasp,
                           const BalanceParameters& params);
