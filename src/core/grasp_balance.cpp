@@ -99,7 +99,9 @@ BalanceCheck checkBalance(const std::vector<Eigen::Vector3f>& points, const Gras
                           const BalanceParameters& p) {
   BalanceCheck out;
   if (p.max_moment <= 0.0 && p.max_tilt_fraction <= 0.0) return out;
-  if (p.max_tilt_fraction > 0.0) openingOf(grasp);  // a grasp without an opening: refused now
+  // A grasp without an opening is refused before any work (the tilt check's limit needs it).
+  const double tilt_limit =
+      p.max_tilt_fraction > 0.0 ? p.max_tilt_fraction * openingOf(grasp) : 0.0;
   const int n = std::max(1, static_cast<int>(std::ceil(p.radius / p.cell_size)));
   const int side = 2 * n + 1;
   const std::vector<float> h = surfaceGrid(points, grasp.center.x(), grasp.center.y(), n, p);
@@ -139,7 +141,7 @@ BalanceCheck checkBalance(const std::vector<Eigen::Vector3f>& points, const Gras
   if (p.max_tilt_fraction > 0.0) {
     const Fill disc = fillFrom(h, n, seeds, grasp, p, inDisc);
     out.tilt_lever = disc.volume > 0.0 ? disc.along / disc.volume : 0.0;
-    out.tilt_limit = p.max_tilt_fraction * openingOf(grasp);
+    out.tilt_limit = tilt_limit;
     if (std::abs(out.tilt_lever) > out.tilt_limit) out.outcome = BalanceOutcome::kTipping;
   }
   return out;
