@@ -4,6 +4,7 @@ haf_add_ros_free_library(haf_grasp_core
   src/core/features.cpp
   src/core/dot_kernel.cpp
   src/core/classifier.cpp
+  src/core/tree_ensemble.cpp
   src/core/svm_model_file.cpp
   src/core/weighting.cpp
   src/core/table_frame.cpp
@@ -32,6 +33,7 @@ haf_add_ros_free_library(haf_grasp_training
   src/training/feature_selection.cpp
   src/training/first_model.cpp
   src/training/augmentation.cpp
+  src/training/boosting.cpp
 )
 target_link_libraries(haf_grasp_training PUBLIC haf_grasp_core)
 
@@ -41,7 +43,7 @@ target_compile_definitions(haf_detect PRIVATE
   HAF_GRASP_DEFAULT_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/model")
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t height_grid_test window_grid_test grasp_centering_test grasp_balance_test features_test classifier_test weighting_test grasp_detector_test
+  foreach(t height_grid_test window_grid_test grasp_centering_test grasp_balance_test features_test classifier_test tree_ensemble_test weighting_test grasp_detector_test
             cloud_io_test pcd_reader_test cloud_fusion_test haf_detect_cli_test png_panels_test
             io_fuzz_regression_test)
     catkin_add_gtest(${t} test/unit/${t}.cpp)
@@ -50,6 +52,8 @@ if(CATKIN_ENABLE_TESTING)
       HAF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" HAF_DETECT_BIN="$<TARGET_FILE:haf_detect>")
   endforeach()
   add_dependencies(haf_detect_cli_test haf_detect)
+  catkin_add_gtest(boosting_test test/unit/boosting_test.cpp)
+  target_link_libraries(boosting_test haf_grasp_training gtest_main)
   add_dependencies(io_fuzz_regression_test haf_detect)
 endif()
 

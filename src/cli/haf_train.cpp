@@ -21,6 +21,8 @@
 //                   [--labels window|centred] (judge the window's grasp, or it centred as
 //                   detect() returns it)
 //                   [--bench-model NAME=DIR ...] (other model folders in the same benchmark)
+//                   [--classifier trees|svm] (shipped: boosted trees, the SVM in svm/; or the
+//                   SVM alone) [--trees N] [--tree-depth D]
 //       the judge-labelled pipeline (src/training/pipeline.cpp): writes the model folder,
 //       MANIFEST.md and report.md with the paper's evaluations.
 //
@@ -196,7 +198,8 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   long features = -1, pool = -1, max_train = -1;
   long seed = 1, train_scenes = -1, test_scenes = -1, search_scenes = -1, search_test_scenes = -1,
        bench_rounds = -1, threads = 0, prefilter_scenes = -1, votes = -1, hard = -1, views = -1;
-  std::string split, camera, labels;
+  std::string split, camera, labels, classifier;
+  long trees = -1, tree_depth = -1;
   std::vector<std::pair<std::string, std::string>> bench_models;
   for (ArgWalker w(args); !w.done(); w.next()) {
     auto value = [&w]() { return w.value(); };
@@ -253,6 +256,12 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
       labels = value();
     else if (a == "--views")
       views = parseInt(a, value(), 1, 2);
+    else if (a == "--classifier")
+      classifier = value();
+    else if (a == "--trees")
+      trees = parseInt(a, value(), 1, 100000);
+    else if (a == "--tree-depth")
+      tree_depth = parseInt(a, value(), 1, 30);
     else if (a == "--bench-model") {
       const std::string v = value();
       const auto eq = v.find('=');
@@ -291,6 +300,13 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
     throw UsageError("--split-votes must be drop or weight");
   if (!labels.empty() && labels != "window" && labels != "centred")
     throw UsageError("--labels must be window or centred");
+  if (!classifier.empty() && classifier != "trees" && classifier != "svm")
+    throw UsageError("--classifier must be trees or svm");
+  if (!classifier.empty())
+    p.shipped = classifier == "trees" ? PipelineParameters::Shipped::kTrees
+                                      : PipelineParameters::Shipped::kSvm;
+  if (trees > 0) p.boosting.trees = static_cast<int>(trees);
+  if (tree_depth > 0) p.boosting.max_depth = static_cast<int>(tree_depth);
   if (!split.empty())
     p.split_votes = split == "drop" ? PipelineParameters::SplitVotes::kDrop
                                     : PipelineParameters::SplitVotes::kDownWeight;
@@ -304,10 +320,15 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   }
   p.bench_models = bench_models;
   const PipelineReport r = runPipeline(p, out, work, command_line, std::cerr);
-  std::cout << std::fixed << std::setprecision(4) << "test accuracy " << r.model.test.accuracy()
-            << " (raw heights " << r.raw_heights.test.accuracy() << "), " << r.model.support_vectors
-            << " support vectors, " << r.test_examples << " test examples, written to " << out
-            << "\n";
+  std::cout << std::fixed << std::setprecision(4);
+  if (p.shipped == PipelineParameters::Shipped::kTrees)
+    std::cout << "test accuracy " << r.trees.test.accuracy() << " (trees, " << r.trees.nodes
+              << " nodes; the SVM " << r.model.test.accuracy() << "), ";
+  else
+    std::cout << "test accuracy " << r.model.test.accuracy() << " (SVM), ";
+  std::cout << "raw-heights SVM " << r.raw_heights.test.accuracy() << ", "
+            << r.model.support_vectors << " support vectors, " << r.test_examples
+            << " test examples, written to " << out << "\n";
   return 0;
 }
 

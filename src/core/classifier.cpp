@@ -1,4 +1,5 @@
 #include "haf_grasp/core/classifier.hpp"
+#include "haf_grasp/core/tree_ensemble.hpp"
 
 #include <svm.h>
 
@@ -347,16 +348,20 @@ void CascadeClassifier::decideListed(const FeatureRows& raw,
 }
 
 ModelFiles ModelFiles::inFolder(const std::string& dir) {
-  return {dir + "/features.txt", dir + "/range.txt", dir + "/model.svm", dir + "/prefilter.svm"};
+  return {dir + "/features.txt", dir + "/range.txt", dir + "/model.svm", dir + "/prefilter.svm",
+          dir + "/model.trees"};
 }
 
 std::shared_ptr<const Classifier> loadClassifier(const ModelFiles& files, int expected_features,
                                                  bool use_prefilter) {
-  std::shared_ptr<const Classifier> svm =
-      std::make_shared<SvmClassifier>(files.model, files.range, expected_features);
-  if (!use_prefilter || !std::ifstream(files.prefilter).good()) return svm;
+  std::shared_ptr<const Classifier> full;
+  if (std::ifstream(files.trees).good())
+    full = std::make_shared<TreeClassifier>(files.trees, expected_features);
+  else
+    full = std::make_shared<SvmClassifier>(files.model, files.range, expected_features);
+  if (!use_prefilter || !std::ifstream(files.prefilter).good()) return full;
   return std::make_shared<CascadeClassifier>(
-      std::make_shared<SvmClassifier>(files.prefilter, files.range, expected_features), svm);
+      std::make_shared<SvmClassifier>(files.prefilter, files.range, expected_features), full);
 }
 
 }  // namespace haf_grasp

@@ -2,6 +2,7 @@
 
 #include "haf_grasp/core/classifier.hpp"
 #include "haf_grasp/core/grasp_detector.hpp"
+#include "haf_grasp/core/tree_ensemble.hpp"
 #include "haf_grasp/sim/benchmark.hpp"
 #include "haf_grasp/sim/error.hpp"
 #include "haf_grasp/sim/haf_method.hpp"
@@ -58,6 +59,40 @@ FeatureSet subset(const std::vector<Feature>& cand, const std::vector<int>& idx,
   std::vector<Feature> f;
   for (int i : idx) f.push_back(cand[static_cast<std::size_t>(i)]);
   return FeatureSet(window, std::move(f));
+}
+
+/// The trees' features: @p selected followed by every cell's height.
+FeatureSet withRawHeights(const FeatureSet& selected) {
+  std::vector<Feature> f = selected.features();
+  const FeatureSet raw = rawHeightFeatures(selected.window());
+  f.insert(f.end(), raw.features().begin(), raw.features().end());
+  return FeatureSet(selected.window(), std::move(f));
+}
+
+/// Boosts trees on every row of `train`, writes features.txt and model.trees into `dir` (when
+/// given), evaluates on `test`.
+TreeScore treesTrainAndTest(const std::string& name, const Dataset& train, const Dataset& test,
+                            const FeatureSet& features, const BoostingParameters& bp,
+                            const std::string& dir, const Dataset* test_all = nullptr) {
+  const auto t0 = Clock::now();
+  const TreeEnsemble m = trainBoostedTrees(computeFeatures(train, features), train.labels, bp);
+  TreeScore s;
+  s.name = name;
+  s.train_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  s.features = features.size();
+  s.trees = m.treeCount();
+  s.nodes = static_cast<int>(m.nodes.size());
+  s.train_examples = static_cast<int>(train.size());
+  if (!dir.empty()) {
+    std::filesystem::create_directories(dir);
+    const ModelFiles files = ModelFiles::inFolder(dir);
+    features.save(files.features);
+    m.save(files.trees);
+  }
+  const TreeClassifier c(m);
+  s.test = evaluate(c, computeFeatures(test, features), test.labels);
+  if (test_all) s.test_all = evaluate(c, computeFeatures(*test_all, features), test_all->labels);
+  return s;
 }
 
 JudgedDataset judgedCached(const sim::ObjectSet& procedural, const sim::ObjectSet* meshes,
@@ -211,6 +246,8 @@ PipelineParameters PipelineParameters::quick() {
   p.bench_profiles = {"top", "full"};
   p.prefilter_scenes = 6;
   p.prefilter_hypotheses = 6;
+  p.boosting.trees = 100;
+  p.boosting.max_depth = 6;
   return p;
 }
 
@@ -484,12 +521,11 @@ void evaluateTables(const PipelineParameters& p, const Splits& sp, const Selecti
 }
 
 // The shipped model's accuracy on the test split per scene type, failure outcome, hard case.
-void breakdowns(const Splits& sp, const FeatureSet& selected, const std::string& out_dir,
-                PipelineReport& rep) {
+void breakdowns(const Splits& sp, const std::string& out_dir, PipelineReport& rep) {
   Eigen::VectorXd dec;
   const ModelFiles files = ModelFiles::inFolder(out_dir);
-  SvmClassifier(files.model, files.range, selected.size())
-      .decide(computeFeatures(sp.test.data, selected), dec);
+  const FeatureSet shipped = FeatureSet::load(files.features);
+  loadClassifier(files, shipped.size(), false)->decide(computeFeatures(sp.test.data, shipped), dec);
   const JudgedDataset& t = sp.test;
   static const char* scene_names[] = {"single", "pile", "packed", "basket", "stacked"};
   static const char* outcome_names[] = {"success", "approach_collision", "empty", "slipped"};
@@ -556,16 +592,16 @@ std::vector<BenchScore> benchmark(const PipelineParameters& p, const Examples& e
 }
 
 // The search model: the shipped model's stages (balance, augmentation, selection, SVM, first
-// stage) on the training plus full-search windows, into out_dir/search; both models on the
-// held-out full-search windows.
-void trainSearchModel(const PipelineParameters& p, const Examples& e, const FeatureSet& shipped,
-                      const std::string& out_dir, std::ostream& log, PipelineReport& rep) {
+// stage) on the training plus full-search windows, into svm_dir/search, and with trees its
+// trees into out_dir/search; the models on the held-out full-search windows.
+void trainSearchModel(const PipelineParameters& p, const Examples& e, const std::string& svm_dir, const std::string& out_dir, std::ostream& log,
+                      PipelineReport& rep) {
   Examples both = e;
   both.train_raw.append(e.search_raw);
   const Splits sp = makeSplits(p, both);
   const Selection sel = selectFeatures(p, sp.train, log);
   const FeatureSet selected = subset(sel.cand, sel.best, p.candidates.window);
-  const std::string dir = out_dir + "/search";
+  const std::string dir = svm_dir + "/search";
   log << "haf_train: training the search model (" << sel.best.size() << " features, "
       << sp.train_bal.data.size() << " balanced windows)\n"
       << std::flush;
@@ -576,15 +612,56 @@ void trainSearchModel(const PipelineParameters& p, const Examples& e, const Feat
     int scenes = 0;
     rep.search_prefilter = fitPrefilter(p, e.procedural, e.mesh_train, selected, dir, scenes);
   }
+  const bool trees = p.shipped == PipelineParameters::Shipped::kTrees;
+  if (trees) {
+    log << "haf_train: boosting the search model's trees\n" << std::flush;
+    rep.search_trees =
+        treesTrainAndTest("search model, trees", sp.train, sp.test.data, withRawHeights(selected),
+                          p.boosting, out_dir + "/search", &sp.test_all.data);
+  }
   if (e.search_test_raw.data.size() == 0) return;
   const JudgedDataset t = balanced(e.search_test_raw, p.seed + 3, true);
   rep.search_test_examples = static_cast<int>(t.data.size());
   if (t.data.size() == 0) return;
-  const ModelFiles fs = ModelFiles::inFolder(out_dir), fq = ModelFiles::inFolder(dir);
-  rep.search_test_shipped = evaluate(SvmClassifier(fs.model, fs.range, shipped.size()),
-                                     computeFeatures(t.data, shipped), t.data.labels);
-  rep.search_test_search = evaluate(SvmClassifier(fq.model, fq.range, selected.size()),
-                                    computeFeatures(t.data, selected), t.data.labels);
+  auto score = [&t](const std::string& folder) {
+    const ModelFiles f = ModelFiles::inFolder(folder);
+    const FeatureSet features = FeatureSet::load(f.features);
+    return evaluate(*loadClassifier(f, features.size(), false), computeFeatures(t.data, features),
+                    t.data.labels);
+  };
+  rep.search_test_shipped = score(svm_dir);
+  rep.search_test_search = score(dir);
+  if (trees) {
+    rep.search_test_trees_shipped = score(out_dir);
+    rep.search_test_trees_search = score(out_dir + "/search");
+  }
+}
+
+// The shipped trees on the selected features and the raw heights, and for comparison trees on
+// each of the two alone (Table 2's rows).
+void boostTrees(const PipelineParameters& p, const Splits& sp, const FeatureSet& selected,
+                const std::string& out_dir, std::ostream& log, PipelineReport& rep) {
+  log << "haf_train: boosting the shipped trees (" << p.boosting.trees << " trees, depth "
+      << p.boosting.max_depth << ")\n"
+      << std::flush;
+  rep.trees = treesTrainAndTest("HAF+SHAF and raw heights, trees (shipped)", sp.train,
+                                sp.test.data, withRawHeights(selected), p.boosting, out_dir,
+                                &sp.test_all.data);
+  rep.trees_haf = treesTrainAndTest("HAF+SHAF, trees", sp.train, sp.test.data, selected,
+                                    p.boosting, "", &sp.test_all.data);
+  rep.trees_raw = treesTrainAndTest("raw 14x14 heights, trees", sp.train, sp.test.data,
+                                    rawHeightFeatures(selected.window()), p.boosting, "",
+                                    &sp.test_all.data);
+}
+
+// Leaves no model file of an earlier run in the folders this run writes: the detector would
+// pick a stale model.trees over a new model.svm, or a stale first stage or search model.
+void clearModelFolders(const std::string& out_dir) {
+  const ModelFiles f = ModelFiles::inFolder(out_dir);
+  for (const std::string& file : {f.prefilter, f.trees, f.model, f.range})
+    std::filesystem::remove(file);
+  std::filesystem::remove_all(out_dir + "/search");
+  std::filesystem::remove_all(out_dir + "/svm");
 }
 
 }  // namespace
@@ -600,9 +677,10 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
   if (p.feature_counts.empty()) throw std::runtime_error("feature_counts must not be empty");
   std::filesystem::create_directories(out_dir);
   std::filesystem::create_directories(work_dir);
-  std::filesystem::remove(
-      ModelFiles::inFolder(out_dir).prefilter);      // a stale first stage must not be used
-  std::filesystem::remove_all(out_dir + "/search");  // nor a stale search model
+  clearModelFolders(out_dir);
+  const bool trees = p.shipped == PipelineParameters::Shipped::kTrees;
+  const std::string svm_dir = trees ? out_dir + "/svm" : out_dir;
+  if (trees) p.bench_models.insert(p.bench_models.begin(), {"svm-top", svm_dir});
   PipelineReport rep;
   rep.params = p;
   rep.command_line = command_line;
@@ -635,20 +713,22 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
 
   // 5-6. The shipped model and the detector's first stage.
   log << "haf_train: training the model (" << sel.best.size() << " features)\n" << std::flush;
-  rep.model = trainAndTest("HAF+SHAF (shipped)", sp.train, sp.test.data, selected, p.train, out_dir,
-                           sp.source, &sp.test_all.data);
+  rep.model = trainAndTest(trees ? "HAF+SHAF SVM" : "HAF+SHAF SVM (shipped)", sp.train,
+                           sp.test.data, selected, p.train, svm_dir, sp.source, &sp.test_all.data);
   rep.selection = summariseSelection(sel, rep.model);
   if (p.prefilter_scenes > 0) {
-    log << "haf_train: the detector's first stage (prefilter.svm) on " << p.prefilter_scenes
+    log << "haf_train: the SVM's first stage (prefilter.svm) on " << p.prefilter_scenes
         << " training scenes\n"
         << std::flush;
     rep.prefilter =
-        fitPrefilter(p, ex.procedural, ex.mesh_train, selected, out_dir, rep.prefilter_scenes);
+        fitPrefilter(p, ex.procedural, ex.mesh_train, selected, svm_dir, rep.prefilter_scenes);
   }
+  if (trees) boostTrees(p, sp, selected, out_dir, log, rep);
 
   evaluateTables(p, sp, sel, selected, work_dir, log, rep);
-  breakdowns(sp, selected, out_dir, rep);
-  if (ex.search_raw.data.size() > 0) trainSearchModel(p, ex, selected, out_dir, log, rep);
+  breakdowns(sp, out_dir, rep);
+  if (ex.search_raw.data.size() > 0)
+    trainSearchModel(p, ex, svm_dir, out_dir, log, rep);
   rep.bench = benchmark(p, ex, out_dir, work_dir, log);
   rep.minutes = minutesSince(t0);
   writeReport(rep, out_dir);

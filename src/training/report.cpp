@@ -232,10 +232,40 @@ void writeData(std::ostream& md, const PipelineReport& rep) {
   writeHardCases(md, rep);
 }
 
+bool shipsTrees(const PipelineReport& rep) {
+  return rep.params.shipped == PipelineParameters::Shipped::kTrees;
+}
+
+void writeTrees(std::ostream& md, const PipelineReport& rep) {
+  const BoostingParameters& b = rep.params.boosting;
+  const TreeScore& t = rep.trees;
+  md << "## Model (shipped in this folder): gradient-boosted trees\n\n"
+     << "The detector's classifier (`model.trees`) is a sum of " << t.trees
+     << " regression trees on the selected HAF+SHAF features below followed by the 196 raw "
+        "window heights ("
+     << t.features
+     << " features, `features.txt`), boosted on the logistic loss (Newton leaf values, "
+        "histogram splits) from the same augmented training rows as the SVM, all of them. The "
+        "paper's SVM on the selected features alone is in `svm/` (`--model data/model/svm`).\n\n"
+     << "| item | value |\n|---|---|\n"
+     << "| trees | " << t.trees << ", depth <= " << b.max_depth << ", learning rate "
+     << b.learning_rate << ", <= " << b.max_bins << " bins per feature, >= " << b.min_leaf
+     << " rows per leaf, L2 " << b.l2 << " |\n"
+     << "| nodes | " << t.nodes << " |\n"
+     << "| training rows | " << t.train_examples << " (" << fixed(t.train_seconds, 0) << " s) |\n"
+     << "| test accuracy / precision / recall / F1 | " << pct(t.test.accuracy()) << " / "
+     << pct(t.test.precision()) << " / " << pct(t.test.recall()) << " / " << pct(t.test.f1())
+     << " |\n"
+     << "| the HAF+SHAF SVM (svm/) on the same test windows | " << pct(rep.model.test.accuracy())
+     << " |\n\n";
+}
+
 void writeModel(std::ostream& md, const PipelineReport& rep) {
   const PipelineParameters& p = rep.params;
   const SelectionSummary& s = rep.selection;
-  md << "## Model (shipped in this folder)\n\n"
+  if (shipsTrees(rep)) writeTrees(md, rep);
+  md << (shipsTrees(rep) ? "## The paper's model: HAF+SHAF SVM (svm/)\n\n"
+                         : "## Model (shipped in this folder)\n\n")
      << "| item | value |\n|---|---|\n"
      << "| candidates | " << rep.candidates << " (" << p.candidates.shaf_fraction * 100
      << " % requested SHAF) |\n"
@@ -259,7 +289,8 @@ void writeModel(std::ostream& md, const PipelineReport& rep) {
        << " other windows it passes " << pct(rep.prefilter.recall) << " of the "
        << rep.prefilter.calibration_positives << " graspable ones and rejects "
        << pct(rep.prefilter.rejected) << " of all |\n";
-  md << "\nTest accuracy by scene type:";
+  md << "\nThe shipped " << (shipsTrees(rep) ? "trees'" : "model's")
+     << " test accuracy by scene type:";
   for (const SubsetScore& t : rep.by_scene_type)
     if (t.examples)
       md << " " << t.name << " " << ratio(t.right, t.examples) << " (" << t.examples << ")";
@@ -279,8 +310,17 @@ void writeTable2(std::ostream& md, const PipelineReport& rep) {
     md << "| " << s->name << " (" << s->features << ") | " << pct(s->test.accuracy()) << " | "
        << pct(s->test.precision()) << " | " << pct(s->test.recall()) << " | " << s->support_vectors
        << " | " << pct(s->test_all.accuracy()) << " (" << rep.test_all_examples << ") |\n";
+  if (shipsTrees(rep))
+    for (const TreeScore* s : {&rep.trees_raw, &rep.trees_haf, &rep.trees})
+      md << "| " << s->name << " (" << s->features << ") | " << pct(s->test.accuracy()) << " | "
+         << pct(s->test.precision()) << " | " << pct(s->test.recall()) << " | – (" << s->nodes
+         << " tree nodes) | " << pct(s->test_all.accuracy()) << " (" << rep.test_all_examples
+         << ") |\n";
   md << "\nPaper: 64.05 % (grid heights) against 85.74 % (HAF). Both SVMs here get the same "
-        "examples and the same C/gamma grid search.\n\n";
+        "examples and the same C/gamma grid search"
+     << (shipsTrees(rep) ? "; the trees get every augmented row and the same boosting settings"
+                         : "")
+     << ".\n\n";
   if (!rep.curve.empty()) {
     md << "Against the number of judged training windows (seeded subsets of the balanced set, "
           "augmented as above, each SVM with its own C and gamma from the full-size search; the "
@@ -383,7 +423,8 @@ void writeSearchModel(std::ostream& md, const PipelineReport& rep) {
   if (rep.search_model.support_vectors == 0) return;
   const ModelScore& m = rep.search_model;
   const SelectionSummary& s = rep.search_selection;
-  md << "\n## Search model (search/: the tilted and narrowed hypotheses)\n\n"
+  md << "\n## Search model (" << (shipsTrees(rep) ? "search/ and svm/search/" : "search/")
+     << ": the tilted and narrowed hypotheses)\n\n"
      << "The detector classifies the windows of the `full` search's tilted (tilt > 0) and "
         "narrowed (width fraction < 1) hypotheses with the model in search/, the vertical, fully "
         "open ones with the shipped model above. The search model is built by the same stages "
@@ -410,7 +451,20 @@ void writeSearchModel(std::ostream& md, const PipelineReport& rep) {
        << " | " << pct(a.recall()) << " |\n"
        << "| search model | " << pct(b.accuracy()) << " | " << pct(b.precision()) << " | "
        << pct(b.recall()) << " |\n";
+    if (shipsTrees(rep)) {
+      const Metrics &c = rep.search_test_trees_shipped, &d = rep.search_test_trees_search;
+      md << "| shipped trees (vertical windows only) | " << pct(c.accuracy()) << " | "
+         << pct(c.precision()) << " | " << pct(c.recall()) << " |\n"
+         << "| search model's trees (search/, what the detector uses) | " << pct(d.accuracy())
+         << " | " << pct(d.precision()) << " | " << pct(d.recall()) << " |\n";
+    }
   }
+  if (shipsTrees(rep))
+    md << "\nThe search model's trees (" << rep.search_trees.trees << " trees, "
+       << rep.search_trees.nodes << " nodes, " << rep.search_trees.features
+       << " features: its selection and the raw heights) are in search/, the SVM above in "
+          "svm/search/. On the vertical test split the trees get "
+       << pct(rep.search_trees.test.accuracy()) << ".\n";
 }
 
 void writeManifest(const PipelineReport& rep, const std::string& out_dir) {
@@ -437,6 +491,13 @@ void writeManifest(const PipelineReport& rep, const std::string& out_dir) {
       << rep.test_examples << " |\n"
       << "| candidate features / selected (SHAF) | " << rep.candidates << " / "
       << rep.selection.selected << " (" << rep.selection.shaf << ") |\n"
+      << (shipsTrees(rep)
+              ? "| shipped classifier (model.trees) | " + std::to_string(rep.trees.trees) +
+                    " boosted trees, " + std::to_string(rep.trees.nodes) + " nodes, on " +
+                    std::to_string(rep.trees.features) +
+                    " features (the selected ones and the raw heights); test accuracy " +
+                    pct(rep.trees.test.accuracy()) + " |\n| the paper's SVM | svm/ |\n"
+              : std::string())
       << "| SVM | C-SVC RBF, C = " << rep.model.c << ", gamma = " << rep.model.gamma << " |\n"
       << "| support vectors | " << rep.model.support_vectors << " |\n"
       << "| first stage (prefilter.svm) | "
@@ -447,8 +508,8 @@ void writeManifest(const PipelineReport& rep, const std::string& out_dir) {
                     " of " + std::to_string(rep.prefilter.calibration_windows)
               : std::string("none"))
       << " |\n"
-      << "| test accuracy / precision / recall / F1 | " << pct(rep.model.test.accuracy()) << " / "
-      << pct(rep.model.test.precision()) << " / " << pct(rep.model.test.recall()) << " / "
+      << "| SVM test accuracy / precision / recall / F1 | " << pct(rep.model.test.accuracy())
+      << " / " << pct(rep.model.test.precision()) << " / " << pct(rep.model.test.recall()) << " / "
       << pct(rep.model.test.f1()) << " |\n"
       << "| raw-heights SVM test accuracy | " << pct(rep.raw_heights.test.accuracy()) << " |\n"
       << "| search model (search/: tilted and narrowed hypotheses) | "

@@ -495,22 +495,38 @@ TEST(Pipeline, QuickProfileBeatsChanceAndShipsALoadableModel) {
   EXPECT_GT(r.prefilter.calibration_positives, 20);
   EXPECT_GE(r.prefilter.recall, p.prefilter.keep_recall);
   EXPECT_GT(r.prefilter.rejected, 0.05);
+  // The shipped folder: the boosted trees on the selected features and the raw heights; the
+  // paper's SVM and its first stage in svm/.
   for (const char* f :
-       {"features.txt", "range.txt", "model.svm", "prefilter.svm", "MANIFEST.md", "report.md",
-        "report_top20_features.png", "report_accuracy_vs_features.png", "report_bench_gsr.png"})
+       {"features.txt", "model.trees", "svm/features.txt", "svm/range.txt", "svm/model.svm",
+        "svm/prefilter.svm", "MANIFEST.md", "report.md", "report_top20_features.png",
+        "report_accuracy_vs_features.png", "report_bench_gsr.png"})
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
-  EXPECT_NE(readAll(out + "/MANIFEST.md")
-                .find("support vectors | " + std::to_string(r.model.support_vectors)),
+  for (const char* f : {"model.svm", "range.txt", "prefilter.svm"})
+    EXPECT_FALSE(std::filesystem::exists(out + "/" + f)) << f;
+  EXPECT_GT(r.trees.test.accuracy(), 0.65) << log.str();
+  EXPECT_EQ(r.trees.features, p.features + 196);
+  EXPECT_EQ(r.trees.trees, p.boosting.trees);
+  EXPECT_GT(r.trees_haf.nodes, 0);
+  EXPECT_GT(r.trees_raw.nodes, 0);
+  const std::string manifest = readAll(out + "/MANIFEST.md");
+  EXPECT_NE(manifest.find("support vectors | " + std::to_string(r.model.support_vectors)),
             std::string::npos);
-  // haf-top, haf-full, raw heights, highest, random x single, pile, packed in the benchmark.
-  ASSERT_EQ(r.bench.size(), 15u);
+  EXPECT_NE(manifest.find(std::to_string(r.trees.trees) + " boosted trees, " +
+                          std::to_string(r.trees.nodes) + " nodes"),
+            std::string::npos)
+      << manifest;
+  // haf-top, haf-full, the SVM's top, raw heights, highest, random x single, pile, packed.
+  ASSERT_EQ(r.bench.size(), 18u);
   EXPECT_EQ(r.bench[0].method, "haf-top");
   EXPECT_EQ(r.bench[1].method, "haf-full");
+  EXPECT_EQ(r.bench[2].method, "svm-top");
   // The report names the hard cases and the votes.
   const std::string report = readAll(out + "/report.md");
   for (const char* s : {"bowl rim", "box edge", "flat object on the table", "small object on a box",
                         "next to a basket wall", "wider than the opening", "judged 3 times",
-                        "Table 2", "Tables 3/4", "Table 5", "Section 5.2", "haf-full"})
+                        "Table 2", "Tables 3/4", "Table 5", "Section 5.2", "haf-full",
+                        "gradient-boosted trees", "raw 14x14 heights, trees"})
     EXPECT_NE(report.find(s), std::string::npos) << s;
   EXPECT_GT(r.train_data.judge_calls, r.train_data.judged);
   // The full-search scenes: judged, the search model trained on them into search/, both
@@ -521,23 +537,66 @@ TEST(Pipeline, QuickProfileBeatsChanceAndShipsALoadableModel) {
             std::string::npos);
   EXPECT_GT(r.search_model.support_vectors, 0);
   EXPECT_EQ(r.search_selection.selected, p.features);
-  for (const char* f : {"features.txt", "range.txt", "model.svm"})
-    EXPECT_TRUE(std::filesystem::exists(out + "/search/" + f)) << f;
+  for (const char* f : {"search/features.txt", "search/model.trees", "svm/search/features.txt",
+                        "svm/search/range.txt", "svm/search/model.svm"})
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+  EXPECT_GT(r.search_trees.nodes, 0);
+  EXPECT_EQ(r.search_test_trees_search.tp + r.search_test_trees_search.fp +
+                r.search_test_trees_search.tn + r.search_test_trees_search.fn,
+            r.search_test_examples);
   EXPECT_NE(report.find("## Search model"), std::string::npos);
   EXPECT_GT(r.search_test_examples, 0);
   EXPECT_EQ(r.search_test_search.tp + r.search_test_search.fp + r.search_test_search.tn +
                 r.search_test_search.fn,
             r.search_test_examples);
   // The detector loads the trained folder and finds grasps on the project's demo scene.
-  const GraspDetector det = GraspDetector::fromModelDir(out, DetectorParameters::top());
-  EXPECT_EQ(det.features().size(), p.features);
-  ASSERT_NE(det.searchFeatures(), nullptr);
+  // So does it the SVM folder.
   const auto cloud = loadCloud(std::string(HAF_SOURCE_DIR) + "/data/demo/synthetic_scene.pcd");
-  EXPECT_FALSE(det.detect(cloud).grasps.empty());
+  for (const std::string& dir : {out, out + "/svm"}) {
+    const GraspDetector det = GraspDetector::fromModelDir(dir, DetectorParameters::top());
+    EXPECT_EQ(det.features().size(), p.features + (dir == out ? 196 : 0)) << dir;
+    ASSERT_NE(det.searchFeatures(), nullptr) << dir;
+    EXPECT_FALSE(det.detect(cloud).grasps.empty()) << dir;
+  }
+}
+
+TEST(ModelFolder, CorruptOrMismatchedTreesAreRefusedNamingTheFile) {
+  const std::string src = std::string(HAF_SOURCE_DIR) + "/data/model";
+  auto copyModel = [&](const std::string& name) {
+    const std::string dir = test::scratchDir("haf_bad_trees") + "/" + name;
+    std::filesystem::create_directories(dir);
+    for (const char* f : {"features.txt", "model.trees"})
+      std::filesystem::copy_file(src + "/" + f, dir + "/" + f,
+                                 std::filesystem::copy_options::overwrite_existing);
+    return dir;
+  };
+  auto error = [](const std::string& dir) {
+    try {
+      GraspDetector::fromModelDir(dir, DetectorParameters::top());
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error(copyModel("intact")), "no error");
+  {  // Truncated in the middle of a tree.
+    const std::string dir = copyModel("truncated_trees");
+    const std::string text = readAll(dir + "/model.trees");
+    std::ofstream(dir + "/model.trees") << text.substr(0, text.size() / 2);
+    const std::string e = error(dir);
+    EXPECT_NE(e.find(dir + "/model.trees"), std::string::npos) << e;
+  }
+  {  // Features of another model (the raw-height set alone has 196 features).
+    const std::string dir = copyModel("other_features");
+    rawHeightFeatures(14).save(dir + "/features.txt");
+    const std::string e = error(dir);
+    EXPECT_NE(e.find(dir + "/model.trees"), std::string::npos) << e;
+    EXPECT_NE(e.find("features, the feature file 196"), std::string::npos) << e;
+  }
 }
 
 TEST(ModelFolder, CorruptOrMismatchedFilesAreRefusedNamingTheFile) {
-  const std::string src = std::string(HAF_SOURCE_DIR) + "/data/model";
+  const std::string src = std::string(HAF_SOURCE_DIR) + "/data/model/svm";
   auto copyModel = [&](const std::string& name) {
     const std::string dir = test::scratchDir("haf_bad_model") + "/" + name;
     std::filesystem::create_directories(dir);

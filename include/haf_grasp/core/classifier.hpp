@@ -148,15 +148,17 @@ class CascadeClassifier : public Classifier {
   std::shared_ptr<const Classifier> first_, full_;
 };
 
-/// The files of a model folder: features.txt, range.txt, model.svm and the optional first
-/// stage prefilter.svm (a libsvm model on the same scaled features, threshold folded into rho).
+/// The files of a model folder: features.txt, then either model.trees (gradient-boosted trees,
+/// tree_ensemble.hpp) or range.txt and model.svm, and the optional first stage prefilter.svm (a
+/// libsvm model on the range-scaled features, threshold folded into rho).
 struct ModelFiles {
-  std::string features, range, model, prefilter;
+  std::string features, range, model, prefilter, trees;
   static ModelFiles inFolder(const std::string& dir);
 };
 
-/// The classifier of a model folder: the SVM, behind its first stage when the folder has a
-/// prefilter.svm and @p use_prefilter is set (CascadeClassifier).
+/// The classifier of a model folder: its trees if it has a model.trees, else its SVM; behind
+/// the first stage when the folder has a prefilter.svm and @p use_prefilter is set
+/// (CascadeClassifier).
 /// @throw std::runtime_error naming the file and the problem.
 std::shared_ptr<const Classifier> loadClassifier(const ModelFiles& files, int expected_features,
                                                  bool use_prefilter = true);

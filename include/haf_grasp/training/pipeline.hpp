@@ -9,6 +9,7 @@
 
 #include "haf_grasp/sim/scene.hpp"
 #include "haf_grasp/training/augmentation.hpp"
+#include "haf_grasp/training/boosting.hpp"
 #include "haf_grasp/training/feature_selection.hpp"
 #include "haf_grasp/training/first_model.hpp"
 #include "haf_grasp/training/judged_dataset.hpp"
@@ -57,7 +58,14 @@ struct PipelineParameters {
   std::vector<int> feature_counts{2, 3, 5, 6, 10, 12, 20, 50, 100, 300};
   /// Table 2 repeated on this many balanced training windows (before augmentation); {} = skip.
   std::vector<int> curve_sizes{100, 300, 1000};
-  TrainParameters train;      ///< the shipped model (and the raw-heights baseline)
+  TrainParameters train;      ///< the HAF+SHAF SVM (and the raw-heights baseline)
+  /// The shipped classifier. kTrees: gradient-boosted trees (model.trees) on the selected
+  /// HAF+SHAF features followed by the 14 x 14 raw heights, in the model folder; the paper's
+  /// SVM on the selected features goes to its svm/ subfolder (selectable: --model DIR/svm).
+  /// kSvm: the SVM in the model folder itself, no trees.
+  enum class Shipped { kTrees, kSvm };
+  Shipped shipped = Shipped::kTrees;
+  BoostingParameters boosting;
   int eval_max_train = 4000;  ///< training examples of the Table 3/4 and 5.2 SVMs
   /// The detector's first stage (prefilter.svm, CascadeClassifier): fitted to the shipped
   /// model's decisions on windows of this many training scenes (0 = no prefilter), at this many
@@ -108,6 +116,15 @@ struct ModelScore {
 struct CurvePoint {
   int windows = 0;  ///< balanced judged windows, before augmentation
   ModelScore haf, raw;
+};
+
+/// A gradient-boosted tree model on the test split.
+struct TreeScore {
+  std::string name;
+  int features = 0, trees = 0, nodes = 0;
+  double train_seconds = 0;
+  int train_examples = 0;
+  Metrics test, test_all;  ///< as ModelScore's
 };
 
 struct BenchScore {
@@ -163,7 +180,11 @@ struct PipelineReport {
   int train_scenes = 0, test_scenes = 0, scenes_failed = 0;
   int candidates = 0;
   SelectionSummary selection;
-  ModelScore model, raw_heights, haf_only, haf_shaf_fixed;
+  ModelScore model, raw_heights, haf_only, haf_shaf_fixed;  ///< SVMs
+  /// Trees (params.shipped == kTrees): on HAF+SHAF and the raw heights (the shipped model), on
+  /// the HAF+SHAF features alone, on the raw heights alone; the search model's trees.
+  TreeScore trees, trees_haf, trees_raw, search_trees;
+  Metrics search_test_trees_shipped, search_test_trees_search;  ///< held-out full-search windows
   std::vector<SubsetScore> by_scene_type;  ///< accuracy per scene type
   std::vector<SubsetScore> by_outcome;     ///< negatives rejected, per failure outcome
   std::vector<SubsetScore> by_hard_case;   ///< accuracy per hard case (test split)
@@ -176,8 +197,9 @@ struct PipelineReport {
   double minutes = 0;
 };
 
-/// Runs everything and writes, into @p out_dir: features.txt, range.txt, model.svm (the
-/// detector's model folder), MANIFEST.md, report.md and report_*.png. Baseline models go to
+/// Runs everything and writes, into @p out_dir: the detector's model folder (features.txt and
+/// model.trees, or range.txt and model.svm; see PipelineParameters::shipped), MANIFEST.md,
+/// report.md and report_*.png. Baseline models go to
 /// @p work_dir (raw_heights/, haf_only/). Progress lines go to @p log.
 /// @throw std::runtime_error (message names the stage) on failure.
 PipelineReport runPipeline(const PipelineParameters& params, const std::string& out_dir,

@@ -1,0 +1,132 @@
+#include "haf_grasp/training/boosting.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+
+using namespace haf_grasp;
+using namespace haf_grasp::training;
+
+namespace {
+
+FeatureMatrix column(std::initializer_list<double> v) {
+  FeatureMatrix x(static_cast<Eigen::Index>(v.size()), 1);
+  Eigen::Index i = 0;
+  for (double d : v) x(i++, 0) = d;
+  return x;
+}
+
+BoostingParameters stump(double l2) {
+  BoostingParameters p;
+  p.trees = 1;
+  p.max_depth = 1;
+  p.learning_rate = 1.0;
+  p.min_leaf = 1;
+  p.l2 = l2;
+  p.threads = 1;
+  return p;
+}
+
+}  // namespace
+
+TEST(Boosting, BinThresholdsAreMidpointsBetweenDistinctValues) {
+  EXPECT_EQ(binThresholds({3, 1, 2, 2}, 255), (std::vector<double>{1.5, 2.5}));
+  EXPECT_TRUE(binThresholds({4, 4, 4}, 255).empty());
+  // 1000 distinct values in 4 bins: cuts after the 250th, 500th and 750th (the quartiles).
+  std::vector<double> v;
+  for (int i = 999; i >= 0; --i) v.push_back(i);
+  EXPECT_EQ(binThresholds(v, 4), (std::vector<double>{250.5, 500.5, 750.5}));
+}
+
+// x = 0 1 2 3, labels - - + +: base log(2/2) = 0, every p = 0.5, gradients p - y = +-0.5,
+// hessians 0.25. The split at 1.5 gains (1^2 / 0.5 + 1^2 / 0.5) - 0 = 4, the most of the three;
+// Newton leaves -G / (H + l2): -1 / 0.5 = -2 and +2 without the penalty, -+1 / 1.5 with l2 = 1.
+TEST(Boosting, OneStumpByHand) {
+  const FeatureMatrix x = column({0, 1, 2, 3});
+  const std::vector<int> y = {-1, -1, 1, 1};
+  for (double l2 : {0.0, 1.0}) {
+    const TreeEnsemble m = trainBoostedTrees(x, y, stump(l2));
+    EXPECT_DOUBLE_EQ(m.base, 0.0);
+    ASSERT_EQ(m.nodes.size(), 3u);
+    EXPECT_EQ(m.nodes[0].feature, 0);
+    EXPECT_DOUBLE_EQ(m.nodes[0].threshold, 1.5);
+    EXPECT_EQ(m.nodes[0].left, 1);
+    EXPECT_EQ(m.nodes[0].right, 2);
+    const double leaf = 1.0 / (0.5 + l2);
+    EXPECT_DOUBLE_EQ(m.nodes[1].value, -leaf) << l2;
+    EXPECT_DOUBLE_EQ(m.nodes[2].value, leaf) << l2;
+  }
+  // Unbalanced labels start at their log-odds: 1 of 4 positive -> log(1/3).
+  EXPECT_DOUBLE_EQ(trainBoostedTrees(x, {-1, -1, -1, 1}, stump(0)).base, std::log(1.0 / 3.0));
+}
+
+TEST(Boosting, MinLeafAndDepthZeroLeaveOneLeaf) {
+  const FeatureMatrix x = column({0, 1, 2, 3});
+  BoostingParameters p = stump(0);
+  p.min_leaf = 3;  // no split keeps 3 rows on both sides
+  EXPECT_EQ(trainBoostedTrees(x, {-1, -1, 1, 1}, p).nodes.size(), 1u);
+  p = stump(0);
+  p.max_depth = 0;
+  const TreeEnsemble m = trainBoostedTrees(x, {-1, -1, 1, 1}, p);
+  ASSERT_EQ(m.nodes.size(), 1u);
+  EXPECT_DOUBLE_EQ(m.nodes[0].value, 0.0);  // the gradients sum to 0
+}
+
+// XOR of the signs of two features: no single feature predicts it, two levels of splits do
+// (greedy growth needs a few more: the first split of a balanced XOR gains almost nothing).
+TEST(Boosting, LearnsXorWithDepthTwoAndTheSameModelOnAnyThreadCount) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  FeatureMatrix x(400, 3);
+  std::vector<int> y(400);
+  for (int i = 0; i < 400; ++i) {
+    for (int j = 0; j < 3; ++j) x(i, j) = u(rng);
+    y[static_cast<std::size_t>(i)] = (x(i, 0) > 0) == (x(i, 1) > 0) ? 1 : -1;
+  }
+  BoostingParameters p;
+  p.trees = 50;
+  p.max_depth = 3;
+  p.min_leaf = 5;
+  p.threads = 1;
+  const TreeEnsemble one = trainBoostedTrees(x, y, p);
+  int right = 0;
+  for (int i = 0; i < 400; ++i)
+    right += (one.decide(x.row(i).data()) > 0) == (y[static_cast<std::size_t>(i)] > 0);
+  EXPECT_GE(right, 392);  // 98 %
+  p.threads = 3;
+  const TreeEnsemble three = trainBoostedTrees(x, y, p);
+  ASSERT_EQ(three.nodes.size(), one.nodes.size());
+  for (std::size_t i = 0; i < one.nodes.size(); ++i) {
+    EXPECT_EQ(three.nodes[i].feature, one.nodes[i].feature);
+    EXPECT_EQ(three.nodes[i].threshold, one.nodes[i].threshold);
+    EXPECT_EQ(three.nodes[i].value, one.nodes[i].value);
+  }
+}
+
+TEST(Boosting, BadInputIsRefusedWithTheReason) {
+  const FeatureMatrix x = column({0, 1});
+  const BoostingParameters p = stump(0);
+  EXPECT_THROW(trainBoostedTrees(FeatureMatrix(0, 1), {}, p), std::invalid_argument);
+  EXPECT_THROW(trainBoostedTrees(x, {1}, p), std::invalid_argument);
+  EXPECT_THROW(trainBoostedTrees(x, {1, 0}, p), std::invalid_argument);
+  EXPECT_THROW(trainBoostedTrees(column({0, std::nan("")}), {1, -1}, p), std::invalid_argument);
+  auto bad = [&](void (*change)(BoostingParameters&), const char* what) {
+    BoostingParameters q = p;
+    change(q);
+    try {
+      trainBoostedTrees(x, {1, -1}, q);
+      ADD_FAILURE() << what << " was accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  bad([](BoostingParameters& q) { q.trees = 0; }, "trees must be >= 1");
+  bad([](BoostingParameters& q) { q.learning_rate = 0; }, "learning_rate must be in (0, 1]");
+  bad([](BoostingParameters& q) { q.max_bins = 256; }, "max_bins must be 2..255");
+  bad([](BoostingParameters& q) { q.min_leaf = 0; }, "min_leaf must be >= 1");
+  bad([](BoostingParameters& q) { q.l2 = -1; }, "l2 must be >= 0");
+  bad([](BoostingParameters& q) { q.max_depth = -1; }, "max_depth must be 0..30");
+}
