@@ -17,8 +17,9 @@ using namespace haf_grasp;
 
 const std::string kClouds = std::string(HAF_SHARED_DIR) + "/data/real_clouds/";
 // HAF_BENCH_MODEL=DIR benchmarks another model folder (e.g. data/model/svm).
-const std::string kModel = std::getenv("HAF_BENCH_MODEL") ? std::getenv("HAF_BENCH_MODEL")
-                                                           : std::string(HAF_SOURCE_DIR) + "/data/model";
+const std::string kModel = std::getenv("HAF_BENCH_MODEL")
+                               ? std::getenv("HAF_BENCH_MODEL")
+                               : std::string(HAF_SOURCE_DIR) + "/data/model";
 
 const pcl::PointCloud<pcl::PointXYZ>& cloud(const std::string& name) {
   static std::map<std::string, pcl::PointCloud<pcl::PointXYZ>> cache;

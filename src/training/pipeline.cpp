@@ -594,8 +594,8 @@ std::vector<BenchScore> benchmark(const PipelineParameters& p, const Examples& e
 // The search model: the shipped model's stages (balance, augmentation, selection, SVM, first
 // stage) on the training plus full-search windows, into svm_dir/search, and with trees its
 // trees into out_dir/search; the models on the held-out full-search windows.
-void trainSearchModel(const PipelineParameters& p, const Examples& e, const std::string& svm_dir, const std::string& out_dir, std::ostream& log,
-                      PipelineReport& rep) {
+void trainSearchModel(const PipelineParameters& p, const Examples& e, const std::string& svm_dir,
+                      const std::string& out_dir, std::ostream& log, PipelineReport& rep) {
   Examples both = e;
   both.train_raw.append(e.search_raw);
   const Splits sp = makeSplits(p, both);
@@ -644,14 +644,13 @@ void boostTrees(const PipelineParameters& p, const Splits& sp, const FeatureSet&
   log << "haf_train: boosting the shipped trees (" << p.boosting.trees << " trees, depth "
       << p.boosting.max_depth << ")\n"
       << std::flush;
-  rep.trees = treesTrainAndTest("HAF+SHAF and raw heights, trees (shipped)", sp.train,
-                                sp.test.data, withRawHeights(selected), p.boosting, out_dir,
-                                &sp.test_all.data);
-  rep.trees_haf = treesTrainAndTest("HAF+SHAF, trees", sp.train, sp.test.data, selected,
-                                    p.boosting, "", &sp.test_all.data);
-  rep.trees_raw = treesTrainAndTest("raw 14x14 heights, trees", sp.train, sp.test.data,
-                                    rawHeightFeatures(selected.window()), p.boosting, "",
-                                    &sp.test_all.data);
+  rep.trees = treesTrainAndTest("HAF+SHAF and raw heights, trees (shipped)", sp.train, sp.test.data,
+                                withRawHeights(selected), p.boosting, out_dir, &sp.test_all.data);
+  rep.trees_haf = treesTrainAndTest("HAF+SHAF, trees", sp.train, sp.test.data, selected, p.boosting,
+                                    "", &sp.test_all.data);
+  rep.trees_raw =
+      treesTrainAndTest("raw 14x14 heights, trees", sp.train, sp.test.data,
+                        rawHeightFeatures(selected.window()), p.boosting, "", &sp.test_all.data);
 }
 
 // Leaves no model file of an earlier run in the folders this run writes: the detector would
@@ -727,8 +726,7 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
 
   evaluateTables(p, sp, sel, selected, work_dir, log, rep);
   breakdowns(sp, out_dir, rep);
-  if (ex.search_raw.data.size() > 0)
-    trainSearchModel(p, ex, svm_dir, out_dir, log, rep);
+  if (ex.search_raw.data.size() > 0) trainSearchModel(p, ex, svm_dir, out_dir, log, rep);
   rep.bench = benchmark(p, ex, out_dir, work_dir, log);
   rep.minutes = minutesSince(t0);
   writeReport(rep, out_dir);

@@ -58,7 +58,7 @@ struct PipelineParameters {
   std::vector<int> feature_counts{2, 3, 5, 6, 10, 12, 20, 50, 100, 300};
   /// Table 2 repeated on this many balanced training windows (before augmentation); {} = skip.
   std::vector<int> curve_sizes{100, 300, 1000};
-  TrainParameters train;      ///< the HAF+SHAF SVM (and the raw-heights baseline)
+  TrainParameters train;  ///< the HAF+SHAF SVM (and the raw-heights baseline)
   /// The shipped classifier. kTrees: gradient-boosted trees (model.trees) on the selected
   /// HAF+SHAF features followed by the 14 x 14 raw heights, in the model folder; the paper's
   /// SVM on the selected features goes to its svm/ subfolder (selectable: --model DIR/svm).
@@ -185,9 +185,9 @@ struct PipelineReport {
   /// the HAF+SHAF features alone, on the raw heights alone; the search model's trees.
   TreeScore trees, trees_haf, trees_raw, search_trees;
   Metrics search_test_trees_shipped, search_test_trees_search;  ///< held-out full-search windows
-  std::vector<SubsetScore> by_scene_type;  ///< accuracy per scene type
-  std::vector<SubsetScore> by_outcome;     ///< negatives rejected, per failure outcome
-  std::vector<SubsetScore> by_hard_case;   ///< accuracy per hard case (test split)
+  std::vector<SubsetScore> by_scene_type;                       ///< accuracy per scene type
+  std::vector<SubsetScore> by_outcome;    ///< negatives rejected, per failure outcome
+  std::vector<SubsetScore> by_hard_case;  ///< accuracy per hard case (test split)
   PrefilterReport prefilter;  ///< the detector's first stage (calibration_windows 0: none)
   int prefilter_scenes = 0;
   NeighbourAgreement neighbours;  ///< test windows against their nearest judged training window
