@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
-#include <utility>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace haf_grasp {
 namespace {

@@ -53,8 +53,8 @@ BinnedRows binRows(const FeatureMatrix& x, int max_bins, int threads) {
       const std::vector<double>& t = b.thresholds[static_cast<std::size_t>(j)] =
           binThresholds(col, max_bins);
       for (int i = 0; i < b.n; ++i)
-        b.bins[static_cast<std::size_t>(j) * b.n + i] = static_cast<std::uint8_t>(
-            std::lower_bound(t.begin(), t.end(), x(i, j)) - t.begin());
+        b.bins[static_cast<std::size_t>(j) * b.n + i] =
+            static_cast<std::uint8_t>(std::lower_bound(t.begin(), t.end(), x(i, j)) - t.begin());
     }
   });
   return b;
@@ -113,8 +113,8 @@ class TreeGrower {
           const Bin right{total.g - left.g, total.h - left.h, total.n - left.n};
           if (left.n < p_.min_leaf || left.h < p_.min_hessian) continue;
           if (right.n < p_.min_leaf || right.h < p_.min_hessian) break;
-          const double gain = left.g * left.g / (left.h + lambda) +
-                              right.g * right.g / (right.h + lambda) - parent;
+          const double gain =
+              left.g * left.g / (left.h + lambda) + right.g * right.g / (right.h + lambda) - parent;
           if (gain > s.gain) s = {gain, j, b};
         }
       }
@@ -208,9 +208,8 @@ std::vector<double> binThresholds(std::vector<double> column, int max_bins) {
   const std::size_t n = column.size();
   for (int k = 1; k < max_bins; ++k) {
     const double q = column[n * static_cast<std::size_t>(k) / static_cast<std::size_t>(max_bins)];
-    const std::size_t i =
-        static_cast<std::size_t>(std::lower_bound(distinct.begin(), distinct.end(), q) -
-                                 distinct.begin());
+    const std::size_t i = static_cast<std::size_t>(
+        std::lower_bound(distinct.begin(), distinct.end(), q) - distinct.begin());
     if (i + 1 < distinct.size()) cut(i);
   }
   return t;

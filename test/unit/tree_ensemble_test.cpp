@@ -57,12 +57,12 @@ TEST(TreeEnsemble, DecisionIsTheBasePlusTheLeafOfEveryTree) {
   struct Case {
     double x0, x1, expected;
   };
-  for (const Case& c : {Case{0.3, 9, 0.1 - 1 + 0.25},      // left at the root
-                        Case{0.5, 9, 0.1 - 1 + 0.25},      // a value equal to the threshold: left
-                        Case{0.7, -3, 0.1 + 0.5 + 0.25},   // right, then left
-                        Case{0.7, -2, 0.1 + 0.5 + 0.25},   // equal again: left
-                        Case{0.7, 1, 0.1 + 2 + 0.25},      // right, right
-                        Case{nan, 1, 0.1 + 2 + 0.25}}) {   // NaN goes right
+  for (const Case& c : {Case{0.3, 9, 0.1 - 1 + 0.25},     // left at the root
+                        Case{0.5, 9, 0.1 - 1 + 0.25},     // a value equal to the threshold: left
+                        Case{0.7, -3, 0.1 + 0.5 + 0.25},  // right, then left
+                        Case{0.7, -2, 0.1 + 0.5 + 0.25},  // equal again: left
+                        Case{0.7, 1, 0.1 + 2 + 0.25},     // right, right
+                        Case{nan, 1, 0.1 + 2 + 0.25}}) {  // NaN goes right
     const double row[2] = {c.x0, c.x1};
     EXPECT_DOUBLE_EQ(m.decide(row), c.expected) << c.x0 << " " << c.x1;
   }
