@@ -36,7 +36,7 @@ find_package(tinyxml2 REQUIRED)
 set(src ${HAF_ROOT}/src)
 add_library(fuzz_core STATIC
   ${src}/core/height_grid.cpp ${src}/core/features.cpp ${src}/core/dot_kernel.cpp
-  ${src}/core/classifier.cpp ${src}/core/svm_model_file.cpp ${src}/core/weighting.cpp
+  ${src}/core/classifier.cpp ${src}/core/tree_ensemble.cpp ${src}/core/svm_model_file.cpp ${src}/core/weighting.cpp
   ${src}/core/table_frame.cpp
   ${src}/core/window_grid.cpp ${src}/core/grasp_centering.cpp ${src}/core/grasp_balance.cpp
   ${src}/core/grasp_detector.cpp

@@ -2,8 +2,8 @@
 """Seed corpora for the fuzz harnesses (doc/fuzzing.md), written into OUT/<harness>/.
 
 From the real files at run time (never committed): the shared clouds (first points of each
-PCD, and the same points as PointCloud2 layouts), the package's model folder (with model.svm
-cut to a few support vectors), its grippers and robots; plus the hand-written seeds in
+PCD, and the same points as PointCloud2 layouts), the package's model folders (the SVM's model.svm
+cut to a few support vectors, the first trees of model.trees), its grippers and robots; plus the hand-written seeds in
 fuzz/seeds/. Inputs stay small (a few KB) so that the fuzzer mutates them fast.
 usage: make_corpus.py --root REPO --shared SHARED_DIR --out OUT
 """
@@ -138,13 +138,39 @@ def cut_svm(text, keep):
     return "\n".join(fixed) + "\nSV\n" + "\n".join(kept) + "\n"
 
 
+def cut_trees(text, keep):
+    """model.trees with only its first `keep` trees."""
+    lines = text.splitlines()
+    out, trees, i = [], 0, 0
+    while i < len(lines):
+        l = lines[i]
+        if l.startswith("trees "):
+            out.append("trees %d" % min(keep, int(l.split()[1])))
+        elif l.startswith("tree "):
+            if trees == keep:
+                break
+            trees += 1
+            n = int(l.split()[1])
+            out.extend(lines[i:i + 1 + n])
+            i += n
+        else:
+            out.append(l)
+        i += 1
+    return "\n".join(out) + "\n"
+
+
 def model(args):
-    d = os.path.join(args.root, "data", "model")
-    read = lambda n: open(os.path.join(d, n), "rb").read() if os.path.exists(os.path.join(d, n)) else b""
+    """The SVM folder (data/model/svm) with and without its first stage; the shipped trees."""
+    def reader(d):
+        return lambda n: open(os.path.join(d, n), "rb").read() if os.path.exists(os.path.join(d, n)) else b""
+    read = reader(os.path.join(args.root, "data", "model", "svm"))
     svm = cut_svm(read("model.svm").decode(), 2).encode()
     files = [read("features.txt"), read("range.txt"), svm]
-    write(args.out, "model", "package_model", MARKER.join(files + [read("prefilter.svm")]))
-    write(args.out, "model", "package_model_no_prefilter", MARKER.join(files + [b""]))
+    write(args.out, "model", "package_model", MARKER.join(files + [read("prefilter.svm"), b""]))
+    write(args.out, "model", "package_model_no_prefilter", MARKER.join(files + [b"", b""]))
+    read = reader(os.path.join(args.root, "data", "model"))
+    trees = cut_trees(read("model.trees").decode(), 3).encode()
+    write(args.out, "model", "package_trees", MARKER.join([read("features.txt"), b"", b"", b"", trees]))
 
 
 def configs(args):

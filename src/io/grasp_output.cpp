@@ -301,7 +301,7 @@ std::array<std::string, 3> pictureTitles(const DetectionResult& result) {
   const std::string first = k == 0   ? "height grid (no grasp found)"
                             : k == 1 ? "height grid with the top grasp"
                                      : "height grid with top-" + std::to_string(k) + " grasps";
-  return {first, "SVM indicator " + where, "weighted evaluation " + where};
+  return {first, "classifier indicator " + where, "weighted evaluation " + where};
 }
 
 PictureLayout graspPictureLayout(const WindowGrid& top, const WindowGrid& best,
@@ -352,7 +352,7 @@ RgbImage renderGraspPicture(const GraspDetector& detector,
     p3.drawGrasp(img, g, kBest);
   }
   const ColourScale scales[3] = {{&greyOfT, 100.0 * zmax, 1, "cm above table"},
-                                 {&colourRamp, dmax, 2, "graspable: SVM score"},
+                                 {&colourRamp, dmax, 2, "graspable: classifier score"},
                                  {&colourRamp, vmax, 0, "eq. 5 score"}};
   const Panel* panels[3] = {&p1, &p2, &p3};
   for (int i = 0; i < 3; ++i) {

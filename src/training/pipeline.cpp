@@ -672,6 +672,7 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
   PipelineParameters p = pin;
   p.train_data.threads = p.test_data.threads = p.train.threads = p.threads;
   p.search_data.threads = p.search_test_data.threads = p.threads;
+  p.boosting.threads = p.threads;
   if (p.features < 1) throw std::runtime_error("features must be >= 1");
   if (p.feature_counts.empty()) throw std::runtime_error("feature_counts must not be empty");
   std::filesystem::create_directories(out_dir);

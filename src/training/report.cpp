@@ -512,7 +512,16 @@ void writeManifest(const PipelineReport& rep, const std::string& out_dir) {
       << " / " << pct(rep.model.test.precision()) << " / " << pct(rep.model.test.recall()) << " / "
       << pct(rep.model.test.f1()) << " |\n"
       << "| raw-heights SVM test accuracy | " << pct(rep.raw_heights.test.accuracy()) << " |\n"
-      << "| search model (search/: tilted and narrowed hypotheses) | "
+      << (shipsTrees(rep)
+              ? "| search model's trees (search/) | " + std::to_string(rep.search_trees.trees) +
+                    " trees, " + std::to_string(rep.search_trees.nodes) + " nodes" +
+                    (rep.search_test_examples > 0 ? ", held-out full-search accuracy " +
+                                                        pct(rep.search_test_trees_search.accuracy())
+                                                  : std::string()) +
+                    " |\n"
+              : std::string())
+      << "| search model" << (shipsTrees(rep) ? "'s SVM (svm/search/" : " (search/")
+      << ": tilted and narrowed hypotheses) | "
       << (rep.search_model.support_vectors > 0
               ? std::to_string(rep.search_selection.selected) + " features, " +
                     std::to_string(rep.search_model.support_vectors) + " support vectors, " +

@@ -119,11 +119,11 @@ TEST(PictureTitles, NameThePanelAndTheRoll) {
   r.best_hypothesis = {75.0 * kPi / 180.0, 0.0, 1.0};
   auto t = pictureTitles(r);
   EXPECT_EQ(t[0], "height grid with top-3 grasps");
-  EXPECT_EQ(t[1], "SVM indicator at roll 75\u00B0");
+  EXPECT_EQ(t[1], "classifier indicator at roll 75\u00B0");
   EXPECT_EQ(t[2], "weighted evaluation at roll 75\u00B0");
   r.best_hypothesis = {345.0 * kPi / 180.0, 20.0 * kPi / 180.0, 0.5};
   t = pictureTitles(r);
-  EXPECT_EQ(t[1], "SVM indicator at roll 345\u00B0, tilt 20\u00B0, opening 50%");
+  EXPECT_EQ(t[1], "classifier indicator at roll 345\u00B0, tilt 20\u00B0, opening 50%");
   r.grasps.clear();
   EXPECT_EQ(pictureTitles(r)[0], "height grid (no grasp found)");
 }

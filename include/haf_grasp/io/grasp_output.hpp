@@ -68,7 +68,7 @@ struct PictureLayout {
 /// Lays out @p panels side by side (constants in haf_grasp::picture).
 PictureLayout layoutPanels(const std::vector<PanelSpec>& panels);
 
-/// The three titles: "height grid with top-K grasps", "SVM indicator at roll X°"
+/// The three titles: "height grid with top-K grasps", "classifier indicator at roll X°"
 /// and "weighted evaluation at roll X°" (plus tilt and opening when they are not 0 and 1).
 std::array<std::string, 3> pictureTitles(const DetectionResult& result);
 
@@ -78,8 +78,8 @@ PictureLayout graspPictureLayout(const WindowGrid& top, const WindowGrid& best,
                                  const DetectionResult& result);
 
 /// Draws the picture: (1) the height grid seen from above (table frame) with the top grasps
-/// (closing line between the fingers, centre dot; best in red); (2) the SVM indicator (decision
-/// values > 0) and (3) the weighted evaluation (eq. 5) of the best hypothesis, in its own
+/// (closing line between the fingers, centre dot; best in red); (2) the classifier indicator
+/// (decision values > 0) and (3) the weighted evaluation (eq. 5) of the best hypothesis, in its own
 /// rotated grid, with the best grasp; each with a colour bar and a 10 cm scale bar.
 RgbImage renderGraspPicture(const GraspDetector& detector,
                             const pcl::PointCloud<pcl::PointXYZ>& cloud,
