@@ -297,7 +297,9 @@ TEST(GraspDetector, PrefilterRejectsWindowsButKeepsTheGraspsOnTheRealClouds) {
   ASSERT_TRUE(std::filesystem::exists(kRealClouds))
       << "missing " << kRealClouds << ": the shared data (HAF_SHARED_DIR, set by cmake) is needed";
   ASSERT_TRUE(std::filesystem::exists(kSvmDir + "/prefilter.svm"));
-  auto detector = [](const DetectorParameters& p) { return GraspDetector::fromModelDir(kSvmDir, p); };
+  auto detector = [](const DetectorParameters& p) {
+    return GraspDetector::fromModelDir(kSvmDir, p);
+  };
   DetectorParameters with = DetectorParameters::top(), without = with;
   without.use_prefilter = false;
   const GraspDetector cascade = detector(with), plain = detector(without);
