@@ -21,8 +21,10 @@
 //                   [--labels window|centred] (judge the window's grasp, or it centred as
 //                   detect() returns it)
 //                   [--bench-model NAME=DIR ...] (other model folders in the same benchmark)
-//                   [--classifier trees|svm] (shipped: boosted trees, the SVM in svm/; or the
-//                   SVM alone) [--trees N] [--tree-depth D]
+//                   [--classifier svm|trees] (shipped: the SVM, boosted trees in trees/; or the
+//                   trees, the SVM in svm/) [--trees N] [--tree-depth D]
+//                   [--trees-flat-table MM] (trees: also train on copies with the cells below MM
+//                   millimetres set to 0, a noise-free table; default 0 = off)
 //       the judge-labelled pipeline (src/training/pipeline.cpp): writes the model folder,
 //       MANIFEST.md and report.md with the paper's evaluations.
 //
@@ -199,7 +201,7 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   long seed = 1, train_scenes = -1, test_scenes = -1, search_scenes = -1, search_test_scenes = -1,
        bench_rounds = -1, threads = 0, prefilter_scenes = -1, votes = -1, hard = -1, views = -1;
   std::string split, camera, labels, classifier;
-  long trees = -1, tree_depth = -1;
+  long trees = -1, tree_depth = -1, flat_mm = -1;
   std::vector<std::pair<std::string, std::string>> bench_models;
   for (ArgWalker w(args); !w.done(); w.next()) {
     auto value = [&w]() { return w.value(); };
@@ -262,6 +264,8 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
       trees = parseInt(a, value(), 1, 100000);
     else if (a == "--tree-depth")
       tree_depth = parseInt(a, value(), 1, 30);
+    else if (a == "--trees-flat-table")
+      flat_mm = parseInt(a, value(), 0, 50);
     else if (a == "--bench-model") {
       const std::string v = value();
       const auto eq = v.find('=');
@@ -307,6 +311,7 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
                                       : PipelineParameters::Shipped::kSvm;
   if (trees > 0) p.boosting.trees = static_cast<int>(trees);
   if (tree_depth > 0) p.boosting.max_depth = static_cast<int>(tree_depth);
+  if (flat_mm >= 0) p.trees_flat_table = flat_mm / 1000.0;
   if (!split.empty())
     p.split_votes = split == "drop" ? PipelineParameters::SplitVotes::kDrop
                                     : PipelineParameters::SplitVotes::kDownWeight;
@@ -325,7 +330,8 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
     std::cout << "test accuracy " << r.trees.test.accuracy() << " (trees, " << r.trees.nodes
               << " nodes; the SVM " << r.model.test.accuracy() << "), ";
   else
-    std::cout << "test accuracy " << r.model.test.accuracy() << " (SVM), ";
+    std::cout << "test accuracy " << r.model.test.accuracy() << " (SVM; the trees in trees/ "
+              << r.trees.test.accuracy() << "), ";
   std::cout << "raw-heights SVM " << r.raw_heights.test.accuracy() << ", "
             << r.model.support_vectors << " support vectors, " << r.test_examples
             << " test examples, written to " << out << "\n";

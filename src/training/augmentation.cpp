@@ -1,6 +1,7 @@
 #include "haf_grasp/training/augmentation.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace haf_grasp {
@@ -84,6 +85,22 @@ Dataset augment(const Dataset& in, const AugmentParameters& p, std::vector<int>*
     each([&](const std::vector<float>& x, int y) {
       if (y > 0) add(invertHeights(x), -1);
     });
+  return out;
+}
+
+Dataset withFlatTableCopies(const Dataset& in, double below, std::vector<int>* source) {
+  if (!(below > 0) || !std::isfinite(below))
+    throw std::invalid_argument("withFlatTableCopies: the height must be > 0 m");
+  Dataset out = in;
+  Dataset flat = in;
+  for (float& h : flat.heights)
+    if (std::abs(h) < below) h = 0.0f;
+  out.append(flat);
+  if (source) {
+    source->resize(2 * in.size());
+    for (std::size_t i = 0; i < in.size(); ++i)
+      (*source)[i] = (*source)[in.size() + i] = static_cast<int>(i);
+  }
   return out;
 }
 

@@ -69,20 +69,23 @@ FeatureSet withRawHeights(const FeatureSet& selected) {
   return FeatureSet(selected.window(), std::move(f));
 }
 
-/// Boosts trees on every row of `train`, writes features.txt and model.trees into `dir` (when
+/// Boosts trees on every row of `train` (and, with flat_table > 0 [m], its flat-table copy:
+/// withFlatTableCopies), writes features.txt and model.trees into `dir` (when
 /// given), evaluates on `test`.
 TreeScore treesTrainAndTest(const std::string& name, const Dataset& train, const Dataset& test,
                             const FeatureSet& features, const BoostingParameters& bp,
-                            const std::string& dir, const Dataset* test_all = nullptr) {
+                            double flat_table, const std::string& dir,
+                            const Dataset* test_all = nullptr) {
   const auto t0 = Clock::now();
-  const TreeEnsemble m = trainBoostedTrees(computeFeatures(train, features), train.labels, bp);
+  const Dataset rows = flat_table > 0 ? withFlatTableCopies(train, flat_table) : train;
+  const TreeEnsemble m = trainBoostedTrees(computeFeatures(rows, features), rows.labels, bp);
   TreeScore s;
   s.name = name;
   s.train_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   s.features = features.size();
   s.trees = m.treeCount();
   s.nodes = static_cast<int>(m.nodes.size());
-  s.train_examples = static_cast<int>(train.size());
+  s.train_examples = static_cast<int>(rows.size());
   if (!dir.empty()) {
     std::filesystem::create_directories(dir);
     const ModelFiles files = ModelFiles::inFolder(dir);
@@ -592,10 +595,10 @@ std::vector<BenchScore> benchmark(const PipelineParameters& p, const Examples& e
 }
 
 // The search model: the shipped model's stages (balance, augmentation, selection, SVM, first
-// stage) on the training plus full-search windows, into svm_dir/search, and with trees its
-// trees into out_dir/search; the models on the held-out full-search windows.
+// stage) on the training plus full-search windows, into svm_dir/search, and its trees into
+// trees_dir/search; the models on the held-out full-search windows.
 void trainSearchModel(const PipelineParameters& p, const Examples& e, const std::string& svm_dir,
-                      const std::string& out_dir, std::ostream& log, PipelineReport& rep) {
+                      const std::string& trees_dir, std::ostream& log, PipelineReport& rep) {
   Examples both = e;
   both.train_raw.append(e.search_raw);
   const Splits sp = makeSplits(p, both);
@@ -612,13 +615,10 @@ void trainSearchModel(const PipelineParameters& p, const Examples& e, const std:
     int scenes = 0;
     rep.search_prefilter = fitPrefilter(p, e.procedural, e.mesh_train, selected, dir, scenes);
   }
-  const bool trees = p.shipped == PipelineParameters::Shipped::kTrees;
-  if (trees) {
-    log << "haf_train: boosting the search model's trees\n" << std::flush;
-    rep.search_trees =
-        treesTrainAndTest("search model, trees", sp.train, sp.test.data, withRawHeights(selected),
-                          p.boosting, out_dir + "/search", &sp.test_all.data);
-  }
+  log << "haf_train: boosting the search model's trees\n" << std::flush;
+  rep.search_trees =
+      treesTrainAndTest("search model, trees", sp.train, sp.test.data, withRawHeights(selected),
+                        p.boosting, p.trees_flat_table, trees_dir + "/search", &sp.test_all.data);
   if (e.search_test_raw.data.size() == 0) return;
   const JudgedDataset t = balanced(e.search_test_raw, p.seed + 3, true);
   rep.search_test_examples = static_cast<int>(t.data.size());
@@ -631,26 +631,27 @@ void trainSearchModel(const PipelineParameters& p, const Examples& e, const std:
   };
   rep.search_test_shipped = score(svm_dir);
   rep.search_test_search = score(dir);
-  if (trees) {
-    rep.search_test_trees_shipped = score(out_dir);
-    rep.search_test_trees_search = score(out_dir + "/search");
-  }
+  rep.search_test_trees_shipped = score(trees_dir);
+  rep.search_test_trees_search = score(trees_dir + "/search");
 }
 
 // The shipped trees on the selected features and the raw heights, and for comparison trees on
 // each of the two alone (Table 2's rows).
 void boostTrees(const PipelineParameters& p, const Splits& sp, const FeatureSet& selected,
-                const std::string& out_dir, std::ostream& log, PipelineReport& rep) {
-  log << "haf_train: boosting the shipped trees (" << p.boosting.trees << " trees, depth "
+                const std::string& trees_dir, std::ostream& log, PipelineReport& rep) {
+  log << "haf_train: boosting the trees (" << p.boosting.trees << " trees, depth "
       << p.boosting.max_depth << ")\n"
       << std::flush;
-  rep.trees = treesTrainAndTest("HAF+SHAF and raw heights, trees (shipped)", sp.train, sp.test.data,
-                                withRawHeights(selected), p.boosting, out_dir, &sp.test_all.data);
+  const bool shipped = p.shipped == PipelineParameters::Shipped::kTrees;
+  rep.trees = treesTrainAndTest(
+      shipped ? "HAF+SHAF and raw heights, trees (shipped)" : "HAF+SHAF and raw heights, trees",
+      sp.train, sp.test.data, withRawHeights(selected), p.boosting, p.trees_flat_table, trees_dir,
+      &sp.test_all.data);
   rep.trees_haf = treesTrainAndTest("HAF+SHAF, trees", sp.train, sp.test.data, selected, p.boosting,
-                                    "", &sp.test_all.data);
-  rep.trees_raw =
-      treesTrainAndTest("raw 14x14 heights, trees", sp.train, sp.test.data,
-                        rawHeightFeatures(selected.window()), p.boosting, "", &sp.test_all.data);
+                                    p.trees_flat_table, "", &sp.test_all.data);
+  rep.trees_raw = treesTrainAndTest("raw 14x14 heights, trees", sp.train, sp.test.data,
+                                    rawHeightFeatures(selected.window()), p.boosting,
+                                    p.trees_flat_table, "", &sp.test_all.data);
 }
 
 // Leaves no model file of an earlier run in the folders this run writes: the detector would
@@ -661,6 +662,7 @@ void clearModelFolders(const std::string& out_dir) {
     std::filesystem::remove(file);
   std::filesystem::remove_all(out_dir + "/search");
   std::filesystem::remove_all(out_dir + "/svm");
+  std::filesystem::remove_all(out_dir + "/trees");
 }
 
 }  // namespace
@@ -680,7 +682,10 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
   clearModelFolders(out_dir);
   const bool trees = p.shipped == PipelineParameters::Shipped::kTrees;
   const std::string svm_dir = trees ? out_dir + "/svm" : out_dir;
-  if (trees) p.bench_models.insert(p.bench_models.begin(), {"svm-top", svm_dir});
+  const std::string trees_dir = trees ? out_dir : out_dir + "/trees";
+  p.bench_models.insert(p.bench_models.begin(),
+                        trees ? std::make_pair(std::string("svm-top"), svm_dir)
+                              : std::make_pair(std::string("trees-top"), trees_dir));
   PipelineReport rep;
   rep.params = p;
   rep.command_line = command_line;
@@ -723,11 +728,11 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
     rep.prefilter =
         fitPrefilter(p, ex.procedural, ex.mesh_train, selected, svm_dir, rep.prefilter_scenes);
   }
-  if (trees) boostTrees(p, sp, selected, out_dir, log, rep);
+  boostTrees(p, sp, selected, trees_dir, log, rep);
 
   evaluateTables(p, sp, sel, selected, work_dir, log, rep);
   breakdowns(sp, out_dir, rep);
-  if (ex.search_raw.data.size() > 0) trainSearchModel(p, ex, svm_dir, out_dir, log, rep);
+  if (ex.search_raw.data.size() > 0) trainSearchModel(p, ex, svm_dir, trees_dir, log, rep);
   rep.bench = benchmark(p, ex, out_dir, work_dir, log);
   rep.minutes = minutesSince(t0);
   writeReport(rep, out_dir);

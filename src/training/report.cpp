@@ -239,14 +239,25 @@ bool shipsTrees(const PipelineReport& rep) {
 void writeTrees(std::ostream& md, const PipelineReport& rep) {
   const BoostingParameters& b = rep.params.boosting;
   const TreeScore& t = rep.trees;
-  md << "## Model (shipped in this folder): gradient-boosted trees\n\n"
-     << "The detector's classifier (`model.trees`) is a sum of " << t.trees
+  const bool shipped = shipsTrees(rep);
+  md << (shipped ? "## Model (shipped in this folder): gradient-boosted trees\n\n"
+                 : "## Gradient-boosted trees (trees/, selectable: `--model data/model/trees`)\n\n")
+     << (shipped ? "The detector's classifier" : "The classifier of the model folder trees/")
+     << " (`model.trees`) is a sum of " << t.trees
      << " regression trees on the selected HAF+SHAF features below followed by the 196 raw "
         "window heights ("
      << t.features
      << " features, `features.txt`), boosted on the logistic loss (Newton leaf values, "
-        "histogram splits) from the same augmented training rows as the SVM, all of them. The "
-        "paper's SVM on the selected features alone is in `svm/` (`--model data/model/svm`).\n\n"
+        "histogram splits) from the same augmented training rows as the SVM, all of them"
+     << (rep.params.trees_flat_table > 0
+             ? ", each also with its cells below " + fixed(rep.params.trees_flat_table * 1000, 1) +
+                   " mm set to 0 (a noise-free table)"
+             : std::string())
+     << ". "
+     << (shipped ? "The paper's SVM on the selected features alone is in `svm/` (`--model "
+                   "data/model/svm`)."
+                 : "The shipped classifier is the paper's SVM below.")
+     << "\n\n"
      << "| item | value |\n|---|---|\n"
      << "| trees | " << t.trees << ", depth <= " << b.max_depth << ", learning rate "
      << b.learning_rate << ", <= " << b.max_bins << " bins per feature, >= " << b.min_leaf
@@ -256,8 +267,8 @@ void writeTrees(std::ostream& md, const PipelineReport& rep) {
      << "| test accuracy / precision / recall / F1 | " << pct(t.test.accuracy()) << " / "
      << pct(t.test.precision()) << " / " << pct(t.test.recall()) << " / " << pct(t.test.f1())
      << " |\n"
-     << "| the HAF+SHAF SVM (svm/) on the same test windows | " << pct(rep.model.test.accuracy())
-     << " |\n\n";
+     << "| the HAF+SHAF SVM" << (shipped ? " (svm/)" : " (shipped)")
+     << " on the same test windows | " << pct(rep.model.test.accuracy()) << " |\n\n";
 }
 
 void writeModel(std::ostream& md, const PipelineReport& rep) {
@@ -265,7 +276,7 @@ void writeModel(std::ostream& md, const PipelineReport& rep) {
   const SelectionSummary& s = rep.selection;
   if (shipsTrees(rep)) writeTrees(md, rep);
   md << (shipsTrees(rep) ? "## The paper's model: HAF+SHAF SVM (svm/)\n\n"
-                         : "## Model (shipped in this folder)\n\n")
+                         : "## Model (shipped in this folder): HAF+SHAF SVM\n\n")
      << "| item | value |\n|---|---|\n"
      << "| candidates | " << rep.candidates << " (" << p.candidates.shaf_fraction * 100
      << " % requested SHAF) |\n"
@@ -299,6 +310,7 @@ void writeModel(std::ostream& md, const PipelineReport& rep) {
     if (t.examples)
       md << " " << t.name << " " << ratio(t.right, t.examples) << " (" << t.examples << ")";
   md << ".\n\n";
+  if (!shipsTrees(rep)) writeTrees(md, rep);
 }
 
 void writeTable2(std::ostream& md, const PipelineReport& rep) {
@@ -310,7 +322,7 @@ void writeTable2(std::ostream& md, const PipelineReport& rep) {
     md << "| " << s->name << " (" << s->features << ") | " << pct(s->test.accuracy()) << " | "
        << pct(s->test.precision()) << " | " << pct(s->test.recall()) << " | " << s->support_vectors
        << " | " << pct(s->test_all.accuracy()) << " (" << rep.test_all_examples << ") |\n";
-  if (shipsTrees(rep))
+  if (rep.trees.nodes > 0)
     for (const TreeScore* s : {&rep.trees_raw, &rep.trees_haf, &rep.trees})
       md << "| " << s->name << " (" << s->features << ") | " << pct(s->test.accuracy()) << " | "
          << pct(s->test.precision()) << " | " << pct(s->test.recall()) << " | – (" << s->nodes
@@ -318,8 +330,8 @@ void writeTable2(std::ostream& md, const PipelineReport& rep) {
          << ") |\n";
   md << "\nPaper: 64.05 % (grid heights) against 85.74 % (HAF). Both SVMs here get the same "
         "examples and the same C/gamma grid search"
-     << (shipsTrees(rep) ? "; the trees get every augmented row and the same boosting settings"
-                         : "")
+     << (rep.trees.nodes > 0 ? "; the trees get every augmented row and the same boosting settings"
+                             : "")
      << ".\n\n";
   if (!rep.curve.empty()) {
     md << "Against the number of judged training windows (seeded subsets of the balanced set, "
@@ -423,7 +435,8 @@ void writeSearchModel(std::ostream& md, const PipelineReport& rep) {
   if (rep.search_model.support_vectors == 0) return;
   const ModelScore& m = rep.search_model;
   const SelectionSummary& s = rep.search_selection;
-  md << "\n## Search model (" << (shipsTrees(rep) ? "search/ and svm/search/" : "search/")
+  md << "\n## Search model ("
+     << (shipsTrees(rep) ? "search/ and svm/search/" : "search/ and trees/search/")
      << ": the tilted and narrowed hypotheses)\n\n"
      << "The detector classifies the windows of the `full` search's tilted (tilt > 0) and "
         "narrowed (width fraction < 1) hypotheses with the model in search/, the vertical, fully "
@@ -451,20 +464,23 @@ void writeSearchModel(std::ostream& md, const PipelineReport& rep) {
        << " | " << pct(a.recall()) << " |\n"
        << "| search model | " << pct(b.accuracy()) << " | " << pct(b.precision()) << " | "
        << pct(b.recall()) << " |\n";
-    if (shipsTrees(rep)) {
+    if (rep.search_trees.nodes > 0) {
       const Metrics &c = rep.search_test_trees_shipped, &d = rep.search_test_trees_search;
-      md << "| shipped trees (vertical windows only) | " << pct(c.accuracy()) << " | "
+      md << "| the trees (vertical windows only) | " << pct(c.accuracy()) << " | "
          << pct(c.precision()) << " | " << pct(c.recall()) << " |\n"
-         << "| search model's trees (search/, what the detector uses) | " << pct(d.accuracy())
-         << " | " << pct(d.precision()) << " | " << pct(d.recall()) << " |\n";
+         << "| search model's trees (" << (shipsTrees(rep) ? "search/" : "trees/search/")
+         << ", what the detector uses with them) | " << pct(d.accuracy()) << " | "
+         << pct(d.precision()) << " | " << pct(d.recall()) << " |\n";
     }
   }
-  if (shipsTrees(rep))
+  if (rep.search_trees.nodes > 0)
     md << "\nThe search model's trees (" << rep.search_trees.trees << " trees, "
        << rep.search_trees.nodes << " nodes, " << rep.search_trees.features
-       << " features: its selection and the raw heights) are in search/, the SVM above in "
-          "svm/search/. On the vertical test split the trees get "
-       << pct(rep.search_trees.test.accuracy()) << ".\n";
+       << " features: its selection and the raw heights) are in "
+       << (shipsTrees(rep) ? "search/, the SVM above in svm/search/"
+                           : "trees/search/, the SVM above in search/")
+       << ". On the vertical test split the trees get " << pct(rep.search_trees.test.accuracy())
+       << ".\n";
 }
 
 void writeManifest(const PipelineReport& rep, const std::string& out_dir) {
@@ -491,13 +507,11 @@ void writeManifest(const PipelineReport& rep, const std::string& out_dir) {
       << rep.test_examples << " |\n"
       << "| candidate features / selected (SHAF) | " << rep.candidates << " / "
       << rep.selection.selected << " (" << rep.selection.shaf << ") |\n"
-      << (shipsTrees(rep)
-              ? "| shipped classifier (model.trees) | " + std::to_string(rep.trees.trees) +
-                    " boosted trees, " + std::to_string(rep.trees.nodes) + " nodes, on " +
-                    std::to_string(rep.trees.features) +
-                    " features (the selected ones and the raw heights); test accuracy " +
-                    pct(rep.trees.test.accuracy()) + " |\n| the paper's SVM | svm/ |\n"
-              : std::string())
+      << "| " << (shipsTrees(rep) ? "shipped classifier (model.trees)" : "trees/ (model.trees)")
+      << " | " << rep.trees.trees << " boosted trees, " << rep.trees.nodes << " nodes, on "
+      << rep.trees.features << " features (the selected ones and the raw heights); test accuracy "
+      << pct(rep.trees.test.accuracy()) << " |\n"
+      << "| the paper's SVM | " << (shipsTrees(rep) ? "svm/" : "this folder (shipped)") << " |\n"
       << "| SVM | C-SVC RBF, C = " << rep.model.c << ", gamma = " << rep.model.gamma << " |\n"
       << "| support vectors | " << rep.model.support_vectors << " |\n"
       << "| first stage (prefilter.svm) | "
@@ -520,7 +534,7 @@ void writeManifest(const PipelineReport& rep, const std::string& out_dir) {
                                                   : std::string()) +
                     " |\n"
               : std::string())
-      << "| search model" << (shipsTrees(rep) ? "'s SVM (svm/search/" : " (search/")
+      << "| search model" << (shipsTrees(rep) ? "'s SVM (svm/search/" : "'s SVM (search/")
       << ": tilted and narrowed hypotheses) | "
       << (rep.search_model.support_vectors > 0
               ? std::to_string(rep.search_selection.selected) + " features, " +

@@ -1,4 +1,5 @@
 #include "haf_grasp/training/boosting.hpp"
+#include "haf_grasp/training/augmentation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -129,4 +130,23 @@ TEST(Boosting, BadInputIsRefusedWithTheReason) {
   bad([](BoostingParameters& q) { q.min_leaf = 0; }, "min_leaf must be >= 1");
   bad([](BoostingParameters& q) { q.l2 = -1; }, "l2 must be >= 0");
   bad([](BoostingParameters& q) { q.max_depth = -1; }, "max_depth must be 0..30");
+}
+
+// The trees' flat-table copies: every cell with |height| < the limit becomes exactly 0 in the
+// copy, the rest and the labels stay; the originals come first.
+TEST(Augmentation, FlatTableCopiesZeroTheLowCellsAndKeepTheLabels) {
+  Dataset d;
+  d.window = 2;
+  d.heights = {0.001f, -0.002f, 0.05f, 0.003f, 0.0029f, 0.2f, -0.004f, 0.0f};
+  d.labels = {1, -1};
+  std::vector<int> source;
+  const Dataset out = withFlatTableCopies(d, 0.003, &source);
+  ASSERT_EQ(out.size(), 4u);
+  EXPECT_EQ(out.labels, (std::vector<int>{1, -1, 1, -1}));
+  EXPECT_EQ(source, (std::vector<int>{0, 1, 0, 1}));
+  const std::vector<float> copies(out.heights.begin() + 8, out.heights.end());
+  EXPECT_EQ(std::vector<float>(out.heights.begin(), out.heights.begin() + 8), d.heights);
+  EXPECT_EQ(copies, (std::vector<float>{0.0f, 0.0f, 0.05f, 0.003f, 0.0f, 0.2f, -0.004f, 0.0f}));
+  EXPECT_THROW(withFlatTableCopies(d, 0.0), std::invalid_argument);
+  EXPECT_THROW(withFlatTableCopies(d, std::nan("")), std::invalid_argument);
 }

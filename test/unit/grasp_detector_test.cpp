@@ -16,7 +16,6 @@ using namespace haf_grasp;
 namespace {
 
 const std::string kModelDir = std::string(HAF_SOURCE_DIR) + "/data/model";
-const std::string kSvmDir = kModelDir + "/svm";  // the paper's SVM and its first stage
 const std::string kRealClouds = std::string(HAF_SHARED_DIR) + "/data/real_clouds";
 
 // Table (z = 0) plus a box of size 2a x 2b x h centred at (cx, cy), rotated by yaw; top and
@@ -290,16 +289,13 @@ TEST(GraspDetector, RealCloudsTopGraspIsOnAnObject) {
   }
 }
 
-// The SVM model folder (data/model/svm) has a first stage (prefilter.svm). On the real Kinect
-// clouds it must reject a large share of the windows, keep (almost) every window the full model
-// calls graspable with the full model's own value, and leave the returned grasps unchanged.
+// The shipped model folder has a first stage (prefilter.svm). On the real Kinect clouds it must
+// reject a large share of the windows, keep (almost) every window the full model calls
+// graspable with the full model's own value, and leave the returned grasps unchanged.
 TEST(GraspDetector, PrefilterRejectsWindowsButKeepsTheGraspsOnTheRealClouds) {
   ASSERT_TRUE(std::filesystem::exists(kRealClouds))
       << "missing " << kRealClouds << ": the shared data (HAF_SHARED_DIR, set by cmake) is needed";
-  ASSERT_TRUE(std::filesystem::exists(kSvmDir + "/prefilter.svm"));
-  auto detector = [](const DetectorParameters& p) {
-    return GraspDetector::fromModelDir(kSvmDir, p);
-  };
+  ASSERT_TRUE(std::filesystem::exists(kModelDir + "/prefilter.svm"));
   DetectorParameters with = DetectorParameters::top(), without = with;
   without.use_prefilter = false;
   const GraspDetector cascade = detector(with), plain = detector(without);
@@ -544,19 +540,19 @@ TEST(GraspDetector, ModelFolderSearchSubfolderIsLoadedOrRefusedByName) {
       (std::filesystem::temp_directory_path() / "haf_search_model_test").string();
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir + "/search");
-  for (const char* f : {"features.txt", "model.trees"}) {
+  for (const char* f : {"features.txt", "range.txt", "model.svm"}) {
     std::filesystem::copy_file(kModelDir + "/" + f, dir + "/" + f);
     std::filesystem::copy_file(kModelDir + "/" + f, dir + "/search/" + f);
   }
   const GraspDetector two = GraspDetector::fromModelDir(dir, DetectorParameters::full());
   ASSERT_NE(two.searchFeatures(), nullptr);
   EXPECT_EQ(two.searchFeatures()->size(), two.features().size());
-  std::ofstream(dir + "/search/model.trees") << "not a model\n";
+  std::ofstream(dir + "/search/model.svm") << "not a model\n";
   try {
     GraspDetector::fromModelDir(dir, DetectorParameters::full());
-    ADD_FAILURE() << "a broken search/model.trees was accepted";
+    ADD_FAILURE() << "a broken search/model.svm was accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("search/model.trees"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("search/model.svm"), std::string::npos) << e.what();
   }
   std::filesystem::remove_all(dir);
 }

@@ -495,15 +495,14 @@ TEST(Pipeline, QuickProfileBeatsChanceAndShipsALoadableModel) {
   EXPECT_GT(r.prefilter.calibration_positives, 20);
   EXPECT_GE(r.prefilter.recall, p.prefilter.keep_recall);
   EXPECT_GT(r.prefilter.rejected, 0.05);
-  // The shipped folder: the boosted trees on the selected features and the raw heights; the
-  // paper's SVM and its first stage in svm/.
+  // The shipped folder: the paper's SVM and its first stage; the boosted trees on the selected
+  // features and the raw heights in trees/.
   for (const char* f :
-       {"features.txt", "model.trees", "svm/features.txt", "svm/range.txt", "svm/model.svm",
-        "svm/prefilter.svm", "MANIFEST.md", "report.md", "report_top20_features.png",
+       {"features.txt", "range.txt", "model.svm", "prefilter.svm", "trees/features.txt",
+        "trees/model.trees", "MANIFEST.md", "report.md", "report_top20_features.png",
         "report_accuracy_vs_features.png", "report_bench_gsr.png"})
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
-  for (const char* f : {"model.svm", "range.txt", "prefilter.svm"})
-    EXPECT_FALSE(std::filesystem::exists(out + "/" + f)) << f;
+  EXPECT_FALSE(std::filesystem::exists(out + "/model.trees"));
   EXPECT_GT(r.trees.test.accuracy(), 0.65) << log.str();
   EXPECT_EQ(r.trees.features, p.features + 196);
   EXPECT_EQ(r.trees.trees, p.boosting.trees);
@@ -516,11 +515,11 @@ TEST(Pipeline, QuickProfileBeatsChanceAndShipsALoadableModel) {
                           std::to_string(r.trees.nodes) + " nodes"),
             std::string::npos)
       << manifest;
-  // haf-top, haf-full, the SVM's top, raw heights, highest, random x single, pile, packed.
+  // haf-top, haf-full, the trees' top, raw heights, highest, random x single, pile, packed.
   ASSERT_EQ(r.bench.size(), 18u);
   EXPECT_EQ(r.bench[0].method, "haf-top");
   EXPECT_EQ(r.bench[1].method, "haf-full");
-  EXPECT_EQ(r.bench[2].method, "svm-top");
+  EXPECT_EQ(r.bench[2].method, "trees-top");
   // The report names the hard cases and the votes.
   const std::string report = readAll(out + "/report.md");
   for (const char* s : {"bowl rim", "box edge", "flat object on the table", "small object on a box",
@@ -537,8 +536,8 @@ TEST(Pipeline, QuickProfileBeatsChanceAndShipsALoadableModel) {
             std::string::npos);
   EXPECT_GT(r.search_model.support_vectors, 0);
   EXPECT_EQ(r.search_selection.selected, p.features);
-  for (const char* f : {"search/features.txt", "search/model.trees", "svm/search/features.txt",
-                        "svm/search/range.txt", "svm/search/model.svm"})
+  for (const char* f : {"search/features.txt", "search/range.txt", "search/model.svm",
+                        "trees/search/features.txt", "trees/search/model.trees"})
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
   EXPECT_GT(r.search_trees.nodes, 0);
   EXPECT_EQ(r.search_test_trees_search.tp + r.search_test_trees_search.fp +
@@ -550,34 +549,47 @@ TEST(Pipeline, QuickProfileBeatsChanceAndShipsALoadableModel) {
                 r.search_test_search.fn,
             r.search_test_examples);
   // The detector loads the trained folder and finds grasps on the project's demo scene.
-  // So does it the SVM folder.
+  // So does it the trees' folder.
   const auto cloud = loadCloud(std::string(HAF_SOURCE_DIR) + "/data/demo/synthetic_scene.pcd");
-  for (const std::string& dir : {out, out + "/svm"}) {
+  for (const std::string& dir : {out, out + "/trees"}) {
     const GraspDetector det = GraspDetector::fromModelDir(dir, DetectorParameters::top());
-    EXPECT_EQ(det.features().size(), p.features + (dir == out ? 196 : 0)) << dir;
+    EXPECT_EQ(det.features().size(), p.features + (dir == out ? 0 : 196)) << dir;
     ASSERT_NE(det.searchFeatures(), nullptr) << dir;
     EXPECT_FALSE(det.detect(cloud).grasps.empty()) << dir;
   }
 }
 
+namespace {
+
+// A scratch copy (scratch/name) of the model files `files` of the folder `src`.
+std::string copyModelFiles(const std::string& src, const std::string& scratch,
+                           const std::string& name, std::initializer_list<const char*> files) {
+  const std::string dir = test::scratchDir(scratch) + "/" + name;
+  std::filesystem::create_directories(dir);
+  for (const char* f : files)
+    std::filesystem::copy_file(src + "/" + f, dir + "/" + f,
+                               std::filesystem::copy_options::overwrite_existing);
+  return dir;
+}
+
+// What fromModelDir throws for the folder, or "no error".
+std::string modelFolderError(const std::string& dir) {
+  try {
+    GraspDetector::fromModelDir(dir, DetectorParameters::top());
+  } catch (const std::exception& e) {
+    return std::string(e.what());
+  }
+  return std::string("no error");
+}
+
+}  // namespace
+
 TEST(ModelFolder, CorruptOrMismatchedTreesAreRefusedNamingTheFile) {
-  const std::string src = std::string(HAF_SOURCE_DIR) + "/data/model";
+  const std::string src = std::string(HAF_SOURCE_DIR) + "/data/model/trees";
   auto copyModel = [&](const std::string& name) {
-    const std::string dir = test::scratchDir("haf_bad_trees") + "/" + name;
-    std::filesystem::create_directories(dir);
-    for (const char* f : {"features.txt", "model.trees"})
-      std::filesystem::copy_file(src + "/" + f, dir + "/" + f,
-                                 std::filesystem::copy_options::overwrite_existing);
-    return dir;
+    return copyModelFiles(src, "haf_bad_trees", name, {"features.txt", "model.trees"});
   };
-  auto error = [](const std::string& dir) {
-    try {
-      GraspDetector::fromModelDir(dir, DetectorParameters::top());
-    } catch (const std::exception& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto error = modelFolderError;
   EXPECT_EQ(error(copyModel("intact")), "no error");
   {  // Truncated in the middle of a tree.
     const std::string dir = copyModel("truncated_trees");
@@ -596,23 +608,11 @@ TEST(ModelFolder, CorruptOrMismatchedTreesAreRefusedNamingTheFile) {
 }
 
 TEST(ModelFolder, CorruptOrMismatchedFilesAreRefusedNamingTheFile) {
-  const std::string src = std::string(HAF_SOURCE_DIR) + "/data/model/svm";
+  const std::string src = std::string(HAF_SOURCE_DIR) + "/data/model";
   auto copyModel = [&](const std::string& name) {
-    const std::string dir = test::scratchDir("haf_bad_model") + "/" + name;
-    std::filesystem::create_directories(dir);
-    for (const char* f : {"features.txt", "range.txt", "model.svm"})
-      std::filesystem::copy_file(src + "/" + f, dir + "/" + f,
-                                 std::filesystem::copy_options::overwrite_existing);
-    return dir;
+    return copyModelFiles(src, "haf_bad_model", name, {"features.txt", "range.txt", "model.svm"});
   };
-  auto error = [](const std::string& dir) {
-    try {
-      GraspDetector::fromModelDir(dir, DetectorParameters::top());
-    } catch (const std::exception& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto error = modelFolderError;
   {  // Feature file truncated by two features: count no longer matches the range file.
     const std::string dir = copyModel("short_features");
     std::string text = readAll(dir + "/features.txt");

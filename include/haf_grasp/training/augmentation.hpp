@@ -32,6 +32,13 @@ struct AugmentParameters {
 Dataset augment(const Dataset& in, const AugmentParameters& params,
                 std::vector<int>* source = nullptr);
 
+/// The rows of @p in followed by a copy of each in which every cell with |height| < @p below
+/// [m] is exactly 0: the table as a noise-free or plane-projected
+/// cloud shows it. Label kept. The trees' training rows: without them, trees learn the
+/// simulated sensor's table noise (cells of 1-2 mm) and call a box on a perfectly flat table
+/// ungraspable. @p source (optional) gets each row's index in @p in.
+Dataset withFlatTableCopies(const Dataset& in, double below, std::vector<int>* source = nullptr);
+
 /// Single-window transforms (row-major W x W), exposed for tests.
 std::vector<float> mirrorColumns(const std::vector<float>& window, int w);
 std::vector<float> mirrorRows(const std::vector<float>& window, int w);

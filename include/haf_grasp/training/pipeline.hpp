@@ -59,13 +59,16 @@ struct PipelineParameters {
   /// Table 2 repeated on this many balanced training windows (before augmentation); {} = skip.
   std::vector<int> curve_sizes{100, 300, 1000};
   TrainParameters train;  ///< the HAF+SHAF SVM (and the raw-heights baseline)
-  /// The shipped classifier. kTrees: gradient-boosted trees (model.trees) on the selected
-  /// HAF+SHAF features followed by the 14 x 14 raw heights, in the model folder; the paper's
-  /// SVM on the selected features goes to its svm/ subfolder (selectable: --model DIR/svm).
-  /// kSvm: the SVM in the model folder itself, no trees.
-  enum class Shipped { kTrees, kSvm };
-  Shipped shipped = Shipped::kTrees;
+  /// Every run also boosts trees (model.trees) on the selected HAF+SHAF features followed by
+  /// the 14 x 14 raw heights. The shipped classifier, in the model folder itself: kSvm, the
+  /// paper's SVM, with the trees in its trees/ subfolder (selectable: --model DIR/trees); or
+  /// kTrees, the trees, with the SVM in svm/.
+  enum class Shipped { kSvm, kTrees };
+  Shipped shipped = Shipped::kSvm;
   BoostingParameters boosting;
+  /// > 0 [m]: the trees also train on a copy of each row with the cells below this height
+  /// set to 0 (withFlatTableCopies), so that a noise-free table is a table to them. 0: off.
+  double trees_flat_table = 0.0;
   int eval_max_train = 4000;  ///< training examples of the Table 3/4 and 5.2 SVMs
   /// The detector's first stage (prefilter.svm, CascadeClassifier): fitted to the shipped
   /// model's decisions on windows of this many training scenes (0 = no prefilter), at this many
@@ -181,7 +184,7 @@ struct PipelineReport {
   int candidates = 0;
   SelectionSummary selection;
   ModelScore model, raw_heights, haf_only, haf_shaf_fixed;  ///< SVMs
-  /// Trees (params.shipped == kTrees): on HAF+SHAF and the raw heights (the shipped model), on
+  /// Trees: on HAF+SHAF and the raw heights (trees/ or, shipped == kTrees, the model folder), on
   /// the HAF+SHAF features alone, on the raw heights alone; the search model's trees.
   TreeScore trees, trees_haf, trees_raw, search_trees;
   Metrics search_test_trees_shipped, search_test_trees_search;  ///< held-out full-search windows
