@@ -526,9 +526,11 @@ void writeManifest(const PipelineReport& rep, const std::string& out_dir) {
       << " / " << pct(rep.model.test.precision()) << " / " << pct(rep.model.test.recall()) << " / "
       << pct(rep.model.test.f1()) << " |\n"
       << "| raw-heights SVM test accuracy | " << pct(rep.raw_heights.test.accuracy()) << " |\n"
-      << (shipsTrees(rep)
-              ? "| search model's trees (search/) | " + std::to_string(rep.search_trees.trees) +
-                    " trees, " + std::to_string(rep.search_trees.nodes) + " nodes" +
+      << (rep.search_trees.nodes > 0
+              ? "| search model's trees (" +
+                    std::string(shipsTrees(rep) ? "search/" : "trees/search/") + ") | " +
+                    std::to_string(rep.search_trees.trees) + " trees, " +
+                    std::to_string(rep.search_trees.nodes) + " nodes" +
                     (rep.search_test_examples > 0 ? ", held-out full-search accuracy " +
                                                         pct(rep.search_test_trees_search.accuracy())
                                                   : std::string()) +

@@ -525,7 +525,7 @@ TEST(Pipeline, QuickProfileBeatsChanceAndShipsALoadableModel) {
   for (const char* s : {"bowl rim", "box edge", "flat object on the table", "small object on a box",
                         "next to a basket wall", "wider than the opening", "judged 3 times",
                         "Table 2", "Tables 3/4", "Table 5", "Section 5.2", "haf-full",
-                        "gradient-boosted trees", "raw 14x14 heights, trees"})
+                        "Gradient-boosted trees", "raw 14x14 heights, trees"})
     EXPECT_NE(report.find(s), std::string::npos) << s;
   EXPECT_GT(r.train_data.judge_calls, r.train_data.judged);
   // The full-search scenes: judged, the search model trained on them into search/, both
