@@ -77,7 +77,8 @@ TreeScore treesTrainAndTest(const std::string& name, const Dataset& train, const
                             double flat_table, const std::string& dir,
                             const Dataset* test_all = nullptr) {
   const auto t0 = Clock::now();
-  const Dataset rows = flat_table > 0 ? withFlatTableCopies(train, flat_table) : train;
+  const Dataset flat = flat_table > 0 ? withFlatTableCopies(train, flat_table) : Dataset();
+  const Dataset& rows = flat_table > 0 ? flat : train;  // no copy of `train` without them
   const TreeEnsemble m = trainBoostedTrees(computeFeatures(rows, features), rows.labels, bp);
   TreeScore s;
   s.name = name;
