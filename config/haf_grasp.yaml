@@ -11,8 +11,8 @@
 base_frame: base_link
 # [s] longest wait for the transform cloud frame -> grasp frame (then the goal aborts, TF_ERROR).
 tf_timeout: 0.5
-# Model folder (features.txt, range.txt, model.svm; or features.txt and model.trees, the boosted
-# trees of the package's data/model/trees); "" = the package's data/model.
+# Model folder (features.txt and model.trees, boosted trees; or features.txt, range.txt and
+# model.svm, an SVM such as the package's data/model/svm); "" = the package's data/model (trees).
 model_dir: ""
 
 # Defaults for goals that leave the field zero/empty (and for topic / PCD requests).

@@ -160,15 +160,15 @@ def cut_trees(text, keep):
 
 
 def model(args):
-    """The shipped SVM folder (data/model) with and without its first stage; the trees (data/model/trees)."""
+    """The SVM folder (data/model/svm) with and without its first stage; the shipped trees (data/model)."""
     def reader(d):
         return lambda n: open(os.path.join(d, n), "rb").read() if os.path.exists(os.path.join(d, n)) else b""
-    read = reader(os.path.join(args.root, "data", "model"))
+    read = reader(os.path.join(args.root, "data", "model", "svm"))
     svm = cut_svm(read("model.svm").decode(), 2).encode()
     files = [read("features.txt"), read("range.txt"), svm]
     write(args.out, "model", "package_model", MARKER.join(files + [read("prefilter.svm"), b""]))
     write(args.out, "model", "package_model_no_prefilter", MARKER.join(files + [b"", b""]))
-    read = reader(os.path.join(args.root, "data", "model", "trees"))
+    read = reader(os.path.join(args.root, "data", "model"))
     trees = cut_trees(read("model.trees").decode(), 3).encode()
     write(args.out, "model", "package_trees", MARKER.join([read("features.txt"), b"", b"", b"", trees]))
 

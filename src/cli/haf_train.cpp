@@ -22,9 +22,10 @@
 //                   detect() returns it)
 //                   [--bench-model NAME=DIR ...] (other model folders in the same benchmark)
 //                   [--classifier svm|trees] (shipped: the SVM, boosted trees in trees/; or the
-//                   trees, the SVM in svm/) [--trees N] [--tree-depth D]
-//                   [--trees-flat-table MM] (trees: also train on copies with the cells below MM
-//                   millimetres set to 0, a noise-free table; default 0 = off)
+//                   trees, the SVM in svm/; default trees, with --quick svm) [--trees N]
+//                   [--tree-depth D] [--trees-flat-table MM] (trees: also train on copies with
+//                   the cells below MM millimetres set to 0, a noise-free table; default 3, with
+//                   --quick 0 = off)
 //       the judge-labelled pipeline (src/training/pipeline.cpp): writes the model folder,
 //       MANIFEST.md and report.md with the paper's evaluations.
 //

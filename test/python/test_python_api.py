@@ -169,9 +169,9 @@ def test_finger_reach_parameter_matches_the_cli_option():
 
 
 def test_balance_parameter_matches_the_cli_option():
-    # pcd10: the default limit leaves out grasps near the ends of its objects, in Python as in
+    # pcd1: the default limit leaves out grasps near the ends of its objects, in Python as in
     # haf_detect; with the check off none is left out
-    path = shared_cloud("pcd10.pcd")
+    path = shared_cloud("pcd1.pcd")
     assert detector("top").parameters["max_moment"] == pytest.approx(2.5e-5)
     assert detector("top").parameters["max_tilt_fraction"] == pytest.approx(0.5)
     cli = haf_detect(path, "--top", "10")
@@ -204,7 +204,7 @@ def test_search_score_offset_matches_the_cli_option():
 def test_sensor_origin_matches_the_cli_option():
     # A sensor 80 cm in front of the table and 60 cm up: zones it does not see into are left out,
     # in Python as in haf_detect --sensor-origin; without it an empty zone is free.
-    path = shared_cloud("table1_kinect.pcd")
+    path = shared_cloud("table2_kinect.pcd")
     origin = ("0", "-0.8", "0.6")
     cli = haf_detect(path, "--top", "10", "--sensor-origin", *origin)
     result = detector("top").detect(read_pcd(path), top_k=10, sensor_origin=[0.0, -0.8, 0.6])

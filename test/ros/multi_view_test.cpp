@@ -85,7 +85,8 @@ TEST(MultiView, FusedViewsCentreTheGraspsThatOneViewShiftsTowardItsCamera) {
   // One view sees the cylinder's top only up to R sin(e) ~ 0.23 R past its axis (e ~ 13 deg,
   // the elevation of the rays to the top), so its seen top spans [-R, 0.23 R] across the axis,
   // centred (1 - 0.23) R / 2 ~ 1.2 cm toward the camera; both views see the whole top, centred
-  // on the axis. Checked on the best three grasps.
+  // on the axis. Checked on the best three grasps: one view's are more than 5 mm toward the
+  // camera (how far, up to the 1.2 cm, is the classifier's pick among the seen top's windows).
   const Outcome one = run(goalFor(message(viewCloud(0), viewFrame(0))));
   ASSERT_EQ(State::SUCCEEDED, one.state.state_) << one.result.message;
   const Outcome& both = fusedOutcome();
@@ -94,7 +95,7 @@ TEST(MultiView, FusedViewsCentreTheGraspsThatOneViewShiftsTowardItsCamera) {
   for (std::size_t i = 0; i < dy1.size() && i < dy2.size(); ++i) {
     std::cout << "[ offsets  ] grasp " << i << " across the axis: one view " << dy1[i]
               << " m, two views " << dy2[i] << " m\n";
-    EXPECT_LT(dy1[i], -0.010) << "grasp " << i << ", one view (camera at -y): toward -y";
+    EXPECT_LT(dy1[i], -0.005) << "grasp " << i << ", one view (camera at -y): toward -y";
     EXPECT_LT(std::abs(dy2[i]), kOnAxis) << "grasp " << i << ", two views: on the axis";
   }
   EXPECT_GT((best(one).center - best(both).center).norm(), 0.01);

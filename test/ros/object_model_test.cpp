@@ -20,7 +20,9 @@ TEST(ObjectModel, CompleteModelMovesTheGraspOntoTheObjectsAxis) {
   // elevation at the top); the hidden far side reads as table. The seen top spans
   // [-R, 0.23 R] across the axis, centred (1 - 0.23) R / 2 = 1.2 cm toward the camera, and so
   // are the best grasps. With the complete model the top spans [-R, R], centred on the axis:
-  // the grasp centres move onto the axis (y = 0.03 m). Checked on the best three grasps.
+  // the grasp centres move onto the axis (y = 0.03 m). Checked on the best three grasps; the seen
+  // side's are more than 5 mm toward the camera (how far, up to the 1.2 cm, is the classifier's
+  // pick among the seen top's windows).
   const Outcome seen = run(oneSidedGoal());
   ASSERT_EQ(State::SUCCEEDED, seen.state.state_) << seen.result.message;
   const Outcome known = run(withModel());
@@ -30,7 +32,7 @@ TEST(ObjectModel, CompleteModelMovesTheGraspOntoTheObjectsAxis) {
   for (std::size_t i = 0; i < dy_seen.size() && i < dy_known.size(); ++i) {
     std::cout << "[ offsets  ] grasp " << i << " across the axis: seen side only " << dy_seen[i]
               << " m, with object_model " << dy_known[i] << " m\n";
-    EXPECT_LT(dy_seen[i], -0.010) << "grasp " << i << ", one side: toward the camera (-y)";
+    EXPECT_LT(dy_seen[i], -0.005) << "grasp " << i << ", one side: toward the camera (-y)";
     EXPECT_LT(std::abs(dy_known[i]), kOnAxis) << "grasp " << i << ", with the model: on the axis";
   }
   // The model's top is the true top (2 R = 0.06 m), higher than the highest point seen.

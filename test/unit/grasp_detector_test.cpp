@@ -16,6 +16,8 @@ using namespace haf_grasp;
 namespace {
 
 const std::string kModelDir = std::string(HAF_SOURCE_DIR) + "/data/model";
+// The SVM of the same training run (the shipped classifier is the boosted trees of kModelDir).
+const std::string kSvmDir = kModelDir + "/svm";
 const std::string kRealClouds = std::string(HAF_SHARED_DIR) + "/data/real_clouds";
 
 // Table (z = 0) plus a box of size 2a x 2b x h centred at (cx, cy), rotated by yaw; top and
@@ -59,6 +61,10 @@ double rollDistance(double a, double b) {  // distance modulo pi (the gripper is
 
 GraspDetector detector(DetectorParameters p = DetectorParameters::top()) {
   return GraspDetector::fromModelDir(kModelDir, p);
+}
+
+GraspDetector svmDetector(DetectorParameters p = DetectorParameters::top()) {
+  return GraspDetector::fromModelDir(kSvmDir, p);
 }
 
 // validate()'s message for @p p, or "accepted".
@@ -289,16 +295,16 @@ TEST(GraspDetector, RealCloudsTopGraspIsOnAnObject) {
   }
 }
 
-// The shipped model folder has a first stage (prefilter.svm). On the real Kinect clouds it must
+// The SVM's folder has a first stage (prefilter.svm). On the real Kinect clouds it must
 // reject a large share of the windows, keep (almost) every window the full model calls
 // graspable with the full model's own value, and leave the returned grasps unchanged.
 TEST(GraspDetector, PrefilterRejectsWindowsButKeepsTheGraspsOnTheRealClouds) {
   ASSERT_TRUE(std::filesystem::exists(kRealClouds))
       << "missing " << kRealClouds << ": the shared data (HAF_SHARED_DIR, set by cmake) is needed";
-  ASSERT_TRUE(std::filesystem::exists(kModelDir + "/prefilter.svm"));
+  ASSERT_TRUE(std::filesystem::exists(kSvmDir + "/prefilter.svm"));
   DetectorParameters with = DetectorParameters::top(), without = with;
   without.use_prefilter = false;
-  const GraspDetector cascade = detector(with), plain = detector(without);
+  const GraspDetector cascade = svmDetector(with), plain = svmDetector(without);
   long windows = 0, rejected = 0, positives = 0, lost = 0;
   for (const char* name :
        {"pcd1", "pcd2", "pcd3", "plastic_mug2", "table1_kinect", "table2_kinect"}) {
@@ -336,7 +342,8 @@ TEST(GraspDetector, PrefilterRejectsWindowsButKeepsTheGraspsOnTheRealClouds) {
   DetectorParameters full_with = DetectorParameters::full(), full_without = full_with;
   full_with.top_k = full_without.top_k = 3;
   full_without.use_prefilter = false;
-  const GraspDetector full_cascade = detector(full_with), full_plain = detector(full_without);
+  const GraspDetector full_cascade = svmDetector(full_with),
+                      full_plain = svmDetector(full_without);
   // The search model's first stage (search/prefilter.svm) on every 8th hypothesis of the full
   // search: the same bound on lost graspable windows.
   if (full_plain.searchFeatures()) {
@@ -536,13 +543,15 @@ TEST(GraspDetector, SearchScoreOffsetRanksTheSearchHypothesesAsABlock) {
 TEST(GraspDetector, ModelFolderSearchSubfolderIsLoadedOrRefusedByName) {
   EXPECT_EQ(detector().searchFeatures() == nullptr,
             !std::filesystem::exists(kModelDir + "/search/features.txt"));
+  EXPECT_EQ(svmDetector().searchFeatures() == nullptr,
+            !std::filesystem::exists(kSvmDir + "/search/features.txt"));
   const std::string dir =
       (std::filesystem::temp_directory_path() / "haf_search_model_test").string();
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir + "/search");
   for (const char* f : {"features.txt", "range.txt", "model.svm"}) {
-    std::filesystem::copy_file(kModelDir + "/" + f, dir + "/" + f);
-    std::filesystem::copy_file(kModelDir + "/" + f, dir + "/search/" + f);
+    std::filesystem::copy_file(kSvmDir + "/" + f, dir + "/" + f);
+    std::filesystem::copy_file(kSvmDir + "/" + f, dir + "/search/" + f);
   }
   const GraspDetector two = GraspDetector::fromModelDir(dir, DetectorParameters::full());
   ASSERT_NE(two.searchFeatures(), nullptr);
@@ -703,8 +712,9 @@ TEST(GraspDetector, BadCenteringParametersAreNamed) {
 }
 
 // A ball 14 cm across (centre 7 cm above the table), seen from above: wider than the 10 cm
-// opening. Without the finger-reach check some returned grasps have a finger landing on the
-// ball's cap; with it (the default 3 cm) none has, and those left out are counted.
+// opening. Without the finger-reach check some grasps the SVM returns have a finger landing on
+// the ball's cap; with it (the default 3 cm) none has, and those left out are counted. (The
+// shipped trees call those windows ungraspable themselves, so the SVM shows the check.)
 TEST(GraspDetector, GraspsWhoseFingersCannotReachDownAreLeftOut) {
   const double r = 0.07;
   pcl::PointCloud<pcl::PointXYZ> cloud;
@@ -728,10 +738,10 @@ TEST(GraspDetector, GraspsWhoseFingersCannotReachDownAreLeftOut) {
   };
   DetectorParameters p = DetectorParameters::top();
   p.centering.min_reach = 0.0;
-  const DetectionResult off = detector(p).detect(cloud);
+  const DetectionResult off = svmDetector(p).detect(cloud);
   EXPECT_EQ(0, off.grasps_unreachable);
   EXPECT_GT(blocked(off), 0);
-  const DetectionResult on = detector().detect(cloud);
+  const DetectionResult on = svmDetector().detect(cloud);
   EXPECT_GT(on.grasps_unreachable, 0);
   EXPECT_EQ(0, blocked(on));
 }

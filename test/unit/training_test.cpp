@@ -585,7 +585,7 @@ std::string modelFolderError(const std::string& dir) {
 }  // namespace
 
 TEST(ModelFolder, CorruptOrMismatchedTreesAreRefusedNamingTheFile) {
-  const std::string src = std::string(HAF_SOURCE_DIR) + "/data/model/trees";
+  const std::string src = std::string(HAF_SOURCE_DIR) + "/data/model";  // the shipped trees
   auto copyModel = [&](const std::string& name) {
     return copyModelFiles(src, "haf_bad_trees", name, {"features.txt", "model.trees"});
   };
@@ -608,7 +608,7 @@ TEST(ModelFolder, CorruptOrMismatchedTreesAreRefusedNamingTheFile) {
 }
 
 TEST(ModelFolder, CorruptOrMismatchedFilesAreRefusedNamingTheFile) {
-  const std::string src = std::string(HAF_SOURCE_DIR) + "/data/model";
+  const std::string src = std::string(HAF_SOURCE_DIR) + "/data/model/svm";  // the SVM
   auto copyModel = [&](const std::string& name) {
     return copyModelFiles(src, "haf_bad_model", name, {"features.txt", "range.txt", "model.svm"});
   };

@@ -62,12 +62,13 @@ struct PipelineParameters {
   /// Every run also boosts trees (model.trees) on the selected HAF+SHAF features followed by
   /// the 14 x 14 raw heights. The shipped classifier, in the model folder itself: kSvm, the
   /// paper's SVM, with the trees in its trees/ subfolder (selectable: --model DIR/trees); or
-  /// kTrees, the trees, with the SVM in svm/.
+  /// kTrees, the trees, with the SVM in svm/ (full(), i.e. data/model; quick() keeps kSvm).
   enum class Shipped { kSvm, kTrees };
   Shipped shipped = Shipped::kSvm;
   BoostingParameters boosting;
   /// > 0 [m]: the trees also train on a copy of each row with the cells below this height
-  /// set to 0 (withFlatTableCopies), so that a noise-free table is a table to them. 0: off.
+  /// set to 0 (withFlatTableCopies), so that a noise-free table is a table to them. 0: off
+  /// (full(): 3 mm).
   double trees_flat_table = 0.0;
   int eval_max_train = 4000;  ///< training examples of the Table 3/4 and 5.2 SVMs
   /// The detector's first stage (prefilter.svm, CascadeClassifier): fitted to the shipped
