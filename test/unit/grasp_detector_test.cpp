@@ -342,8 +342,7 @@ TEST(GraspDetector, PrefilterRejectsWindowsButKeepsTheGraspsOnTheRealClouds) {
   DetectorParameters full_with = DetectorParameters::full(), full_without = full_with;
   full_with.top_k = full_without.top_k = 3;
   full_without.use_prefilter = false;
-  const GraspDetector full_cascade = svmDetector(full_with),
-                      full_plain = svmDetector(full_without);
+  const GraspDetector full_cascade = svmDetector(full_with), full_plain = svmDetector(full_without);
   // The search model's first stage (search/prefilter.svm) on every 8th hypothesis of the full
   // search: the same bound on lost graspable windows.
   if (full_plain.searchFeatures()) {
