@@ -86,11 +86,12 @@ TEST(Features, WindowOffsetInsideLargerGrid) {
 }
 
 TEST(Features, RunOfWindowsEqualsEachWindowBitForBit) {
-  // Random heights, the shipped model's 100 HAF + SHAF features: evaluateRun's SIMD lanes and
-  // its scalar tail must give exactly evaluate()'s values, for runs of every length 1..21 (the
-  // AVX-512 lanes are 8 wide, AVX2's 4) at several offsets, with each SIMD width.
+  // Random heights, the shipped model's 296 features (100 HAF + SHAF, 196 one-cell raw heights):
+  // evaluateRun's SIMD lanes and its scalar tail must give exactly evaluate()'s values, for runs
+  // of every length 1..21 (the AVX-512 lanes are 8 wide, AVX2's 4) at several offsets, with each
+  // SIMD width.
   const FeatureSet set = FeatureSet::load(std::string(HAF_SOURCE_DIR) + "/data/model/features.txt");
-  ASSERT_EQ(set.size(), 100);
+  ASSERT_EQ(set.size(), 296);
   GridMatrix h(40, 45);
   unsigned state = 12345;
   for (int r = 0; r < h.rows(); ++r)
