@@ -69,16 +69,20 @@ FeatureSet withRawHeights(const FeatureSet& selected) {
   return FeatureSet(selected.window(), std::move(f));
 }
 
-/// Boosts trees on every row of `train` (and, with flat_table > 0 [m], its flat-table copy:
-/// withFlatTableCopies), writes features.txt and model.trees into `dir` (when
-/// given), evaluates on `test`.
-TreeScore treesTrainAndTest(const std::string& name, const Dataset& train, const Dataset& test,
+/// The trees' training rows: `train`, or with flat_table > 0 [m] `train` and its flat-table
+/// copy (withFlatTableCopies), built in `storage` (no copy of `train` without them).
+const Dataset& treeRows(const Dataset& train, double flat_table, Dataset& storage) {
+  if (!(flat_table > 0)) return train;
+  storage = withFlatTableCopies(train, flat_table);
+  return storage;
+}
+
+/// Boosts trees on every row of `rows` (treeRows), writes features.txt and model.trees into
+/// `dir` (when given), evaluates on `test`.
+TreeScore treesTrainAndTest(const std::string& name, const Dataset& rows, const Dataset& test,
                             const FeatureSet& features, const BoostingParameters& bp,
-                            double flat_table, const std::string& dir,
-                            const Dataset* test_all = nullptr) {
+                            const std::string& dir, const Dataset* test_all = nullptr) {
   const auto t0 = Clock::now();
-  const Dataset flat = flat_table > 0 ? withFlatTableCopies(train, flat_table) : Dataset();
-  const Dataset& rows = flat_table > 0 ? flat : train;  // no copy of `train` without them
   const TreeEnsemble m = trainBoostedTrees(computeFeatures(rows, features), rows.labels, bp);
   TreeScore s;
   s.name = name;
@@ -624,9 +628,10 @@ void trainSearchModel(const PipelineParameters& p, const Examples& e, const std:
     rep.search_prefilter = fitPrefilter(p, e.procedural, e.mesh_train, selected, dir, scenes);
   }
   log << "haf_train: boosting the search model's trees\n" << std::flush;
-  rep.search_trees =
-      treesTrainAndTest("search model, trees", sp.train, sp.test.data, withRawHeights(selected),
-                        p.boosting, p.trees_flat_table, trees_dir + "/search", &sp.test_all.data);
+  Dataset storage;
+  rep.search_trees = treesTrainAndTest(
+      "search model, trees", treeRows(sp.train, p.trees_flat_table, storage), sp.test.data,
+      withRawHeights(selected), p.boosting, trees_dir + "/search", &sp.test_all.data);
   if (e.search_test_raw.data.size() == 0) return;
   const JudgedDataset t = balanced(e.search_test_raw, p.seed + 3, true);
   rep.search_test_examples = static_cast<int>(t.data.size());
@@ -651,15 +656,16 @@ void boostTrees(const PipelineParameters& p, const Splits& sp, const FeatureSet&
       << p.boosting.max_depth << ")\n"
       << std::flush;
   const bool shipped = p.shipped == PipelineParameters::Shipped::kTrees;
+  Dataset storage;  // the three sets of trees share one set of rows
+  const Dataset& rows = treeRows(sp.train, p.trees_flat_table, storage);
   rep.trees = treesTrainAndTest(
       shipped ? "HAF+SHAF and raw heights, trees (shipped)" : "HAF+SHAF and raw heights, trees",
-      sp.train, sp.test.data, withRawHeights(selected), p.boosting, p.trees_flat_table, trees_dir,
-      &sp.test_all.data);
-  rep.trees_haf = treesTrainAndTest("HAF+SHAF, trees", sp.train, sp.test.data, selected, p.boosting,
-                                    p.trees_flat_table, "", &sp.test_all.data);
-  rep.trees_raw = treesTrainAndTest("raw 14x14 heights, trees", sp.train, sp.test.data,
-                                    rawHeightFeatures(selected.window()), p.boosting,
-                                    p.trees_flat_table, "", &sp.test_all.data);
+      rows, sp.test.data, withRawHeights(selected), p.boosting, trees_dir, &sp.test_all.data);
+  rep.trees_haf = treesTrainAndTest("HAF+SHAF, trees", rows, sp.test.data, selected, p.boosting, "",
+                                    &sp.test_all.data);
+  rep.trees_raw =
+      treesTrainAndTest("raw 14x14 heights, trees", rows, sp.test.data,
+                        rawHeightFeatures(selected.window()), p.boosting, "", &sp.test_all.data);
 }
 
 // Leaves no model file of an earlier run in the folders this run writes: the detector would
