@@ -17,6 +17,8 @@
 //                   none)
 //                   [--votes N] (judgements per window, odd) [--split-votes drop|weight]
 //                   [--hard-cases PERCENT] (share of hard-case scenes)
+//                   [--mesh-scale PERCENT] (training meshes stretched per axis by up to
+//                   +-PERCENT; default 20, with --quick 0)
 //                   [--camera side|head] [--views N] (the clouds of the judged scenes)
 //                   [--labels window|centred] (judge the window's grasp, or it centred as
 //                   detect() returns it)
@@ -25,7 +27,9 @@
 //                   trees, the SVM in svm/; default trees, with --quick svm) [--trees N]
 //                   [--tree-depth D] [--trees-flat-table MM] (trees: also train on copies with
 //                   the cells below MM millimetres set to 0, a noise-free table; default 3, with
-//                   --quick 0 = off)
+//                   --quick 0 = off) [--tree-windows all|balanced] (trees: every kept judged
+//                   window, class-weighted, or the SVM's balanced subsample; default all, with
+//                   --quick balanced)
 //       the judge-labelled pipeline (src/training/pipeline.cpp): writes the model folder,
 //       MANIFEST.md and report.md with the paper's evaluations.
 //
@@ -200,8 +204,9 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   double focused = -1, max_corr = -1, max_shaf = -1;
   long features = -1, pool = -1, max_train = -1;
   long seed = 1, train_scenes = -1, test_scenes = -1, search_scenes = -1, search_test_scenes = -1,
-       bench_rounds = -1, threads = 0, prefilter_scenes = -1, votes = -1, hard = -1, views = -1;
-  std::string split, camera, labels, classifier;
+       bench_rounds = -1, threads = 0, prefilter_scenes = -1, votes = -1, hard = -1, views = -1,
+       mesh_scale = -1;
+  std::string split, camera, labels, classifier, tree_windows;
   long trees = -1, tree_depth = -1, flat_mm = -1;
   std::vector<std::pair<std::string, std::string>> bench_models;
   for (ArgWalker w(args); !w.done(); w.next()) {
@@ -253,6 +258,8 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
       split = value();
     else if (a == "--hard-cases")
       hard = parseInt(a, value(), 0, 100);
+    else if (a == "--mesh-scale")
+      mesh_scale = parseInt(a, value(), 0, 90);
     else if (a == "--camera")
       camera = value();
     else if (a == "--labels")
@@ -267,6 +274,8 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
       tree_depth = parseInt(a, value(), 1, 30);
     else if (a == "--trees-flat-table")
       flat_mm = parseInt(a, value(), 0, 50);
+    else if (a == "--tree-windows")
+      tree_windows = value();
     else if (a == "--bench-model") {
       const std::string v = value();
       const auto eq = v.find('=');
@@ -313,6 +322,10 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   if (trees > 0) p.boosting.trees = static_cast<int>(trees);
   if (tree_depth > 0) p.boosting.max_depth = static_cast<int>(tree_depth);
   if (flat_mm >= 0) p.trees_flat_table = flat_mm / 1000.0;
+  if (mesh_scale >= 0) p.train_data.mesh_scale = mesh_scale / 100.0;
+  if (!tree_windows.empty() && tree_windows != "all" && tree_windows != "balanced")
+    throw UsageError("--tree-windows must be all or balanced");
+  if (!tree_windows.empty()) p.trees_all_windows = tree_windows == "all";
   if (!split.empty())
     p.split_votes = split == "drop" ? PipelineParameters::SplitVotes::kDrop
                                     : PipelineParameters::SplitVotes::kDownWeight;

@@ -7,6 +7,7 @@
 #include <dirent.h>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -104,7 +105,33 @@ std::vector<ObjectModel> loadObjectFolder(const std::string& dir) {
   return models;
 }
 
+ObjectModel scaledModel(const ObjectModel& m, const Eigen::Vector3d& factors) {
+  if (!(factors.allFinite() && factors.minCoeff() > 0.0))
+    throw SimError(SimErrorCode::kBadInput, "scaledModel: scale factors must be finite and > 0");
+  ObjectModel out = m;
+  for (Eigen::Vector3d& v : out.render_mesh.vertices) v = v.cwiseProduct(factors);
+  for (auto& part : out.convex_parts)
+    for (Eigen::Vector3d& v : part) v = v.cwiseProduct(factors);
+  out.mesh_offset = m.mesh_offset.cwiseProduct(factors);
+  out.mass = m.mass * factors.prod();
+  char prefix[96];
+  std::snprintf(prefix, sizeof(prefix), "scaled:%.17g,%.17g,%.17g:", factors.x(), factors.y(),
+                factors.z());
+  out.source = prefix + m.source;
+  return out;
+}
+
 ObjectModel modelFromSource(const std::string& source, const std::string& name, double mass) {
+  if (source.rfind("scaled:", 0) == 0) {
+    Eigen::Vector3d f;
+    int used = 0;
+    if (std::sscanf(source.c_str() + 7, "%lf,%lf,%lf:%n", &f.x(), &f.y(), &f.z(), &used) != 3 ||
+        used == 0)
+      throw SimError(SimErrorCode::kBadInput, "bad scaled source '" + source + "'");
+    ObjectModel m = scaledModel(modelFromSource(source.substr(7 + used), name, mass), f);
+    if (mass > 0.0) m.mass = mass;  // the scaled model's own mass, as stored
+    return m;
+  }
   if (source.rfind("mesh:", 0) == 0) {
     ObjectModel m = loadMeshModel(source.substr(5), mass);
     m.name = name;

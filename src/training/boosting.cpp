@@ -215,18 +215,37 @@ std::vector<double> binThresholds(std::vector<double> column, int max_bins) {
   return t;
 }
 
+std::vector<double> classBalanceWeights(const std::vector<int>& y) {
+  const auto positives =
+      static_cast<double>(std::count_if(y.begin(), y.end(), [](int v) { return v > 0; }));
+  const double n = static_cast<double>(y.size()), negatives = n - positives;
+  std::vector<double> w(y.size(), 1.0);
+  if (positives == 0 || negatives == 0) return w;
+  for (std::size_t i = 0; i < y.size(); ++i) w[i] = n / (2.0 * (y[i] > 0 ? positives : negatives));
+  return w;
+}
+
 TreeEnsemble trainBoostedTrees(const FeatureMatrix& x, const std::vector<int>& y,
-                               const BoostingParameters& params) {
+                               const BoostingParameters& params,
+                               const std::vector<double>& weights) {
   params.validate();
   const int n = static_cast<int>(x.rows());
   if (n < 1 || x.cols() < 1) throw std::invalid_argument("trainBoostedTrees: no rows");
   if (y.size() != static_cast<std::size_t>(n))
     throw std::invalid_argument("trainBoostedTrees: " + std::to_string(y.size()) + " labels for " +
                                 std::to_string(n) + " rows");
-  int positives = 0;
-  for (int v : y) {
-    if (v != 1 && v != -1) throw std::invalid_argument("trainBoostedTrees: labels must be +1/-1");
-    positives += v > 0;
+  if (!weights.empty() && weights.size() != y.size())
+    throw std::invalid_argument("trainBoostedTrees: " + std::to_string(weights.size()) +
+                                " weights for " + std::to_string(n) + " rows");
+  double positives = 0.0, total = 0.0;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    if (y[i] != 1 && y[i] != -1)
+      throw std::invalid_argument("trainBoostedTrees: labels must be +1/-1");
+    const double w = weights.empty() ? 1.0 : weights[i];
+    if (!(w > 0 && std::isfinite(w)))
+      throw std::invalid_argument("trainBoostedTrees: weights must be finite and > 0");
+    positives += y[i] > 0 ? w : 0.0;
+    total += w;
   }
   if (!x.allFinite()) throw std::invalid_argument("trainBoostedTrees: a feature is not finite");
   BoostingParameters p = params;
@@ -235,15 +254,16 @@ TreeEnsemble trainBoostedTrees(const FeatureMatrix& x, const std::vector<int>& y
 
   TreeEnsemble m;
   m.features = static_cast<int>(x.cols());
-  const double pos = std::clamp(positives / static_cast<double>(n), 1e-6, 1 - 1e-6);
+  const double pos = std::clamp(positives / total, 1e-6, 1 - 1e-6);
   m.base = std::log(pos / (1 - pos));
   std::vector<double> score(static_cast<std::size_t>(n), m.base), g(score.size()), h(score.size());
   std::vector<int> order(score.size());
   for (int t = 0; t < p.trees; ++t) {
     for (std::size_t i = 0; i < score.size(); ++i) {
       const double prob = 1.0 / (1.0 + std::exp(-score[i]));
-      g[i] = prob - (y[i] > 0 ? 1.0 : 0.0);
-      h[i] = std::max(prob * (1.0 - prob), 1e-16);
+      const double w = weights.empty() ? 1.0 : weights[i];
+      g[i] = w * (prob - (y[i] > 0 ? 1.0 : 0.0));
+      h[i] = w * std::max(prob * (1.0 - prob), 1e-16);
       order[i] = static_cast<int>(i);
     }
     m.roots.push_back(static_cast<int>(m.nodes.size()));

@@ -106,6 +106,7 @@ std::uint64_t examplesFingerprint(const JudgedDatasetParameters& d, std::uint64_
     f.add(static_cast<std::int64_t>(d.search_widths.size()));
     for (double w : d.search_widths) f.add(w);
   }
+  if (d.mesh_scale > 0.0) f.add(std::string("mesh_scale")).add(d.mesh_scale);  // as above
   return f.value();
 }
 

@@ -111,6 +111,17 @@ sim::ObjectSet hardCaseObjects(HardCase c, const sim::ObjectSet& procedural,
   }
 }
 
+// Every model of @p meshes stretched along x, y, z by factors uniform in [1 - s, 1 + s].
+sim::ObjectSet stretchedMeshes(const sim::ObjectSet& meshes, double s, sim::Rng& rng) {
+  sim::ObjectSet out = meshes;
+  for (auto& m : out.models) {
+    Eigen::Vector3d f;
+    for (int k = 0; k < 3; ++k) f[k] = rng.uniform(1.0 - s, 1.0 + s);
+    m = std::make_shared<const sim::ObjectModel>(sim::scaledModel(*m, f));
+  }
+  return out;
+}
+
 // Scene s of a dataset: its seed, type, object set and the generator state after drawing them.
 struct SceneDraw {
   std::uint64_t seed;
@@ -152,7 +163,9 @@ bool makeScene(const sim::ObjectSet& objects, sim::SceneType type, std::uint64_t
 sim::ObjectSet sceneObjects(SceneDraw& sd, const sim::ObjectSet& procedural,
                             const sim::ObjectSet* meshes, const JudgedDatasetParameters& p) {
   if (sd.hard != HardCase::kNone) return hardCaseObjects(sd.hard, procedural, p.gripper, sd.rng);
-  return sd.use_meshes ? *meshes : procedural;
+  if (!sd.use_meshes) return procedural;
+  if (!(p.mesh_scale > 0.0)) return *meshes;
+  return stretchedMeshes(*meshes, p.mesh_scale, sd.rng);
 }
 
 JudgedDataset oneScene(const sim::ObjectSet& objects, sim::SceneType type, HardCase hard,

@@ -69,21 +69,57 @@ FeatureSet withRawHeights(const FeatureSet& selected) {
   return FeatureSet(selected.window(), std::move(f));
 }
 
-/// The trees' training rows: `train`, or with flat_table > 0 [m] `train` and its flat-table
-/// copy (withFlatTableCopies), built in `storage` (no copy of `train` without them).
-const Dataset& treeRows(const Dataset& train, double flat_table, Dataset& storage) {
-  if (!(flat_table > 0)) return train;
-  storage = withFlatTableCopies(train, flat_table);
-  return storage;
+/// The trees' training rows and their weights (empty = all 1).
+struct TreeRows {
+  Dataset rows;
+  std::vector<double> weights;
+};
+
+/// @p rows (with @p weights, empty = all 1) and, with flat_table > 0 [m], their flat-table
+/// copies (withFlatTableCopies) with the same weights.
+TreeRows withFlatCopies(Dataset rows, std::vector<double> weights, double flat_table) {
+  TreeRows t;
+  if (!(flat_table > 0)) {
+    t.rows = std::move(rows);
+    t.weights = std::move(weights);
+    return t;
+  }
+  std::vector<int> source;
+  t.rows = withFlatTableCopies(rows, flat_table, &source);
+  if (!weights.empty())
+    for (int i : source) t.weights.push_back(weights[static_cast<std::size_t>(i)]);
+  return t;
 }
 
-/// Boosts trees on every row of `rows` (treeRows), writes features.txt and model.trees into
+/// The trees' rows with trees_all_windows: every judged training window of @p raw the split-vote
+/// rule keeps (unanimous ones; with kDownWeight also the split ones, at weight split_weight),
+/// not the SVM's balanced subsample, augmented; the weights give both classes the same total.
+TreeRows allWindowRows(const PipelineParameters& p, const JudgedDataset& raw) {
+  const bool drop = p.split_votes == PipelineParameters::SplitVotes::kDrop;
+  std::vector<std::size_t> keep;
+  std::vector<double> window_weight;
+  for (std::size_t i = 0; i < raw.data.size(); ++i) {
+    if (drop && !raw.consistent[i]) continue;
+    keep.push_back(i);
+    window_weight.push_back(raw.consistent[i] ? 1.0 : p.split_weight);
+  }
+  std::vector<int> source;
+  Dataset rows = augment(raw.data.rows(keep), p.augment, &source);
+  std::vector<double> w = classBalanceWeights(rows.labels);
+  for (std::size_t i = 0; i < w.size(); ++i)
+    w[i] *= window_weight[static_cast<std::size_t>(source[i])];
+  return withFlatCopies(std::move(rows), std::move(w), p.trees_flat_table);
+}
+
+/// Boosts trees on every row of `tr` (Splits::trees), writes features.txt and model.trees into
 /// `dir` (when given), evaluates on `test`.
-TreeScore treesTrainAndTest(const std::string& name, const Dataset& rows, const Dataset& test,
+TreeScore treesTrainAndTest(const std::string& name, const TreeRows& tr, const Dataset& test,
                             const FeatureSet& features, const BoostingParameters& bp,
                             const std::string& dir, const Dataset* test_all = nullptr) {
   const auto t0 = Clock::now();
-  const TreeEnsemble m = trainBoostedTrees(computeFeatures(rows, features), rows.labels, bp);
+  const Dataset& rows = tr.rows;
+  const TreeEnsemble m =
+      trainBoostedTrees(computeFeatures(rows, features), rows.labels, bp, tr.weights);
   TreeScore s;
   s.name = name;
   s.train_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -192,6 +228,9 @@ PipelineParameters PipelineParameters::full() {
   // model's training set instead cost haf-top 8.7 / 6.7 points on piles / packed scenes (and
   // 4 points of vertical test accuracy), hence a second model.
   addSearchData(p, 120, 30);
+  // The training scenes' meshes stretched per axis by up to +-20 % (the search scenes' and the
+  // held-out test meshes are not): shapes the 44 training meshes do not have.
+  p.train_data.mesh_scale = 0.2;
   p.candidates.count = 75000;
   p.candidates.shaf_fraction = 0.05;
   // 100, not the paper's 300: detection cost is support vectors x features, and the core's
@@ -223,6 +262,9 @@ PipelineParameters PipelineParameters::full() {
   // (cells below 3 mm set to 0), so that a noise-free or plane-projected table is a table.
   p.shipped = Shipped::kTrees;
   p.trees_flat_table = 0.003;
+  // Every unanimous training window, class-weighted, not the SVM's balanced half: on the
+  // 600-scene cache, 88.1 -> 89.1 % test accuracy (89.3 -> 89.5 % on a validation split).
+  p.trees_all_windows = true;
   return p;
 }
 
@@ -349,6 +391,7 @@ struct Splits {
   Dataset train;            ///< augmented training rows
   std::vector<int> source;  ///< CV folds keep the augmented copies of a window together
   int split_windows = 0;    ///< split-vote windows among the judged training windows
+  TreeRows trees;           ///< the trees' rows: allWindowRows or the SVM's rows
 };
 
 // Keeps every augmented copy of a unanimous window and a seeded split_weight share of the
@@ -383,6 +426,9 @@ Splits makeSplits(const PipelineParameters& p, const Examples& e) {
       static_cast<int>(std::count(e.train_raw.consistent.begin(), e.train_raw.consistent.end(), 0));
   s.train = augment(s.train_bal.data, p.augment, &s.source);
   if (!drop && s.split_windows > 0) downWeightSplit(p, s);
+  // The trees: every kept window (trees_all_windows), or the SVM's rows; flat-table copies.
+  s.trees = p.trees_all_windows ? allWindowRows(p, e.train_raw)
+                                : withFlatCopies(s.train, {}, p.trees_flat_table);
   return s;
 }
 
@@ -628,10 +674,9 @@ void trainSearchModel(const PipelineParameters& p, const Examples& e, const std:
     rep.search_prefilter = fitPrefilter(p, e.procedural, e.mesh_train, selected, dir, scenes);
   }
   log << "haf_train: boosting the search model's trees\n" << std::flush;
-  Dataset storage;
-  rep.search_trees = treesTrainAndTest(
-      "search model, trees", treeRows(sp.train, p.trees_flat_table, storage), sp.test.data,
-      withRawHeights(selected), p.boosting, trees_dir + "/search", &sp.test_all.data);
+  rep.search_trees =
+      treesTrainAndTest("search model, trees", sp.trees, sp.test.data, withRawHeights(selected),
+                        p.boosting, trees_dir + "/search", &sp.test_all.data);
   if (e.search_test_raw.data.size() == 0) return;
   const JudgedDataset t = balanced(e.search_test_raw, p.seed + 3, true);
   rep.search_test_examples = static_cast<int>(t.data.size());
@@ -656,8 +701,7 @@ void boostTrees(const PipelineParameters& p, const Splits& sp, const FeatureSet&
       << p.boosting.max_depth << ")\n"
       << std::flush;
   const bool shipped = p.shipped == PipelineParameters::Shipped::kTrees;
-  Dataset storage;  // the three sets of trees share one set of rows
-  const Dataset& rows = treeRows(sp.train, p.trees_flat_table, storage);
+  const TreeRows& rows = sp.trees;  // the three sets of trees share one set of rows
   rep.trees = treesTrainAndTest(
       shipped ? "HAF+SHAF and raw heights, trees (shipped)" : "HAF+SHAF and raw heights, trees",
       rows, sp.test.data, withRawHeights(selected), p.boosting, trees_dir, &sp.test_all.data);

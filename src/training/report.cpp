@@ -217,6 +217,10 @@ void writeData(std::ostream& md, const PipelineReport& rep) {
      << " |\n"
      << "| objects | procedural"
      << (p.mesh_dir.empty() ? "" : " + " + std::to_string(rep.train_data.mesh_objects) + " meshes")
+     << (p.mesh_dir.empty() || !(p.train_data.mesh_scale > 0)
+             ? ""
+             : " (each stretched per axis by a factor in " + fixed(1 - p.train_data.mesh_scale, 2) +
+                   " .. " + fixed(1 + p.train_data.mesh_scale, 2) + " per scene)")
      << " | procedural (other seeds)"
      << (p.mesh_dir.empty() ? ""
                             : " + " + std::to_string(rep.test_data.mesh_objects) + " other meshes")
@@ -248,7 +252,17 @@ void writeTrees(std::ostream& md, const PipelineReport& rep) {
         "window heights ("
      << t.features
      << " features, `features.txt`), boosted on the logistic loss (Newton leaf values, "
-        "histogram splits) from the same augmented training rows as the SVM, all of them"
+        "histogram splits) "
+     << (rep.params.trees_all_windows
+             ? (rep.params.split_votes == PipelineParameters::SplitVotes::kDrop
+                    ? "from every unanimous judged training window (" +
+                          std::to_string(rep.train_data.unanimous) + ")"
+                    : "from every judged training window (" +
+                          std::to_string(rep.train_data.judged) + ", split-vote ones at weight " +
+                          fixed(rep.params.split_weight, 2) + ")") +
+                   ", not only the SVM's balanced subsample, augmented like the SVM's, the rows "
+                   "of each class weighted so that both classes weigh the same"
+             : std::string("from the same augmented training rows as the SVM, all of them"))
      << (rep.params.trees_flat_table > 0
              ? ", each also with its cells below " + fixed(rep.params.trees_flat_table * 1000, 1) +
                    " mm set to 0 (a noise-free table)"
@@ -440,7 +454,9 @@ void writeSearchModel(std::ostream& md, const PipelineReport& rep) {
      << ": the tilted and narrowed hypotheses)\n\n"
      << "The detector classifies the windows of the `full` search's tilted (tilt > 0) and "
         "narrowed (width fraction < 1) hypotheses with the model in search/, the vertical, fully "
-        "open ones with the shipped model above. The search model is built by the same stages "
+        "open ones with the shipped model above"
+     << (shipsTrees(rep) ? " (with `--model DIR/svm`, the SVMs in svm/search/ and svm/)" : "")
+     << ". The search model is built by the same stages "
         "(balance, augmentation, F-score, decorrelated selection, grouped CV, first stage) on "
         "the training windows plus the full-search windows.\n\n"
      << "| item | value |\n|---|---|\n"
@@ -449,7 +465,8 @@ void writeSearchModel(std::ostream& md, const PipelineReport& rep) {
      << "| SVM | RBF, C = " << m.c << ", gamma = " << m.gamma << " (CV accuracy "
      << pct(m.cv_accuracy) << ", " << m.train_examples << " training rows) |\n"
      << "| support vectors | " << m.support_vectors << " |\n"
-     << "| accuracy on the vertical test split (the shipped model: "
+     << "| accuracy on the vertical test split ("
+     << (shipsTrees(rep) ? "the SVM in svm/: " : "the shipped model: ")
      << pct(rep.model.test.accuracy()) << ") | " << pct(m.test.accuracy()) << " |\n";
   if (rep.search_prefilter.calibration_windows > 0)
     md << "| its first stage | passes " << pct(rep.search_prefilter.recall) << " of "
@@ -460,14 +477,16 @@ void writeSearchModel(std::ostream& md, const PipelineReport& rep) {
     md << "\nOn " << rep.search_test_examples
        << " balanced unanimous held-out full-search windows (test scenes and meshes):\n\n"
        << "| model | accuracy | precision | recall |\n|---|---|---|---|\n"
-       << "| shipped (vertical windows only) | " << pct(a.accuracy()) << " | " << pct(a.precision())
-       << " | " << pct(a.recall()) << " |\n"
-       << "| search model | " << pct(b.accuracy()) << " | " << pct(b.precision()) << " | "
-       << pct(b.recall()) << " |\n";
+       << (shipsTrees(rep) ? "| the SVM (svm/, vertical windows only) | "
+                           : "| shipped (vertical windows only) | ")
+       << pct(a.accuracy()) << " | " << pct(a.precision()) << " | " << pct(a.recall()) << " |\n"
+       << (shipsTrees(rep) ? "| the SVM's search model (svm/search/) | " : "| search model | ")
+       << pct(b.accuracy()) << " | " << pct(b.precision()) << " | " << pct(b.recall()) << " |\n";
     if (rep.search_trees.nodes > 0) {
       const Metrics &c = rep.search_test_trees_shipped, &d = rep.search_test_trees_search;
-      md << "| the trees (vertical windows only) | " << pct(c.accuracy()) << " | "
-         << pct(c.precision()) << " | " << pct(c.recall()) << " |\n"
+      md << (shipsTrees(rep) ? "| shipped trees (vertical windows only) | "
+                             : "| the trees (vertical windows only) | ")
+         << pct(c.accuracy()) << " | " << pct(c.precision()) << " | " << pct(c.recall()) << " |\n"
          << "| search model's trees (" << (shipsTrees(rep) ? "search/" : "trees/search/")
          << ", what the detector uses with them) | " << pct(d.accuracy()) << " | "
          << pct(d.precision()) << " | " << pct(d.recall()) << " |\n";

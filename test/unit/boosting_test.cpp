@@ -64,6 +64,38 @@ TEST(Boosting, OneStumpByHand) {
   EXPECT_DOUBLE_EQ(trainBoostedTrees(x, {-1, -1, -1, 1}, stump(0)).base, std::log(1.0 / 3.0));
 }
 
+// Class-balance weights on x = 0 1 2 3, labels - - - +: n / (2 n_class) = 4 / 6 for the
+// negatives, 4 / 2 for the positive; the weighted positive share is 2 / 4, so the base is 0.
+// At p = 0.5 the gradients are w (p - y): 1/3 per negative, -1 for the positive; hessians
+// w / 4: 1/6 and 1/2. The split at 2.5 gains 1^2 / 0.5 + 1^2 / 0.5 = 4 (1.5: 2, 0.5: 0.8);
+// leaves -G / H = -2 and +2. A weight of 2 is the row repeated: the same tree.
+TEST(Boosting, WeightsScaleGradientsAndHessiansByHand) {
+  const std::vector<int> y = {-1, -1, -1, 1};
+  const std::vector<double> w = classBalanceWeights(y);
+  ASSERT_EQ(w.size(), 4u);
+  EXPECT_DOUBLE_EQ(w[0], 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(w[3], 2.0);
+  EXPECT_EQ(classBalanceWeights({1, 1}), (std::vector<double>{1.0, 1.0}));
+  const TreeEnsemble m = trainBoostedTrees(column({0, 1, 2, 3}), y, stump(0), w);
+  EXPECT_NEAR(m.base, 0.0, 1e-12);
+  ASSERT_EQ(m.nodes.size(), 3u);
+  EXPECT_DOUBLE_EQ(m.nodes[0].threshold, 2.5);
+  EXPECT_NEAR(m.nodes[1].value, -2.0, 1e-12);
+  EXPECT_NEAR(m.nodes[2].value, 2.0, 1e-12);
+
+  BoostingParameters p = stump(1.0);
+  p.trees = 3;
+  const TreeEnsemble weighted =
+      trainBoostedTrees(column({0, 1, 2, 3}), {-1, 1, -1, 1}, p, {1, 2, 1, 1});
+  const TreeEnsemble repeated = trainBoostedTrees(column({0, 1, 1, 2, 3}), {-1, 1, 1, -1, 1}, p);
+  EXPECT_DOUBLE_EQ(weighted.base, repeated.base);
+  ASSERT_EQ(weighted.nodes.size(), repeated.nodes.size());
+  for (std::size_t i = 0; i < weighted.nodes.size(); ++i) {
+    EXPECT_EQ(weighted.nodes[i].threshold, repeated.nodes[i].threshold);
+    EXPECT_NEAR(weighted.nodes[i].value, repeated.nodes[i].value, 1e-12);
+  }
+}
+
 TEST(Boosting, MinLeafAndDepthZeroLeaveOneLeaf) {
   const FeatureMatrix x = column({0, 1, 2, 3});
   BoostingParameters p = stump(0);
@@ -114,6 +146,9 @@ TEST(Boosting, BadInputIsRefusedWithTheReason) {
   EXPECT_THROW(trainBoostedTrees(x, {1}, p), std::invalid_argument);
   EXPECT_THROW(trainBoostedTrees(x, {1, 0}, p), std::invalid_argument);
   EXPECT_THROW(trainBoostedTrees(column({0, std::nan("")}), {1, -1}, p), std::invalid_argument);
+  EXPECT_THROW(trainBoostedTrees(x, {1, -1}, p, {1.0}), std::invalid_argument);
+  EXPECT_THROW(trainBoostedTrees(x, {1, -1}, p, {1.0, 0.0}), std::invalid_argument);
+  EXPECT_THROW(trainBoostedTrees(x, {1, -1}, p, {1.0, std::nan("")}), std::invalid_argument);
   auto bad = [&](void (*change)(BoostingParameters&), const char* what) {
     BoostingParameters q = p;
     change(q);

@@ -276,6 +276,32 @@ TEST(SimObjects, ProceduralIsSeededAndSolid) {
   EXPECT_GT(makeProcedural(ProceduralKind::kTorus, 1).convex_parts.size(), 8u);
 }
 
+// A box of half size (0.02, 0.03, 0.04), 0.3 kg, stretched by (2, 0.5, 1.5): half size
+// (0.04, 0.015, 0.06), mass x 1.5 = 0.45 kg; the source rebuilds the same model.
+TEST(SimObjects, ScaledModelStretchesMeshPartsAndMassAndRebuildsFromItsSource) {
+  const ObjectModel box = makeBoxModel("b", Eigen::Vector3d(0.02, 0.03, 0.04), 0.3);
+  const ObjectModel s = scaledModel(box, Eigen::Vector3d(2.0, 0.5, 1.5));
+  EXPECT_TRUE(s.halfExtents().isApprox(Eigen::Vector3d(0.04, 0.015, 0.06), 1e-12));
+  EXPECT_DOUBLE_EQ(s.mass, 0.45);
+  ASSERT_EQ(s.convex_parts.size(), box.convex_parts.size());
+  EXPECT_TRUE(s.convex_parts[0][0].isApprox(
+      box.convex_parts[0][0].cwiseProduct(Eigen::Vector3d(2.0, 0.5, 1.5)), 1e-12));
+  EXPECT_EQ(s.source.rfind("scaled:2,0.5,1.5:", 0), 0u) << s.source;
+
+  const ObjectModel p = makeProcedural(ProceduralKind::kMug, 4);
+  const ObjectModel sp = scaledModel(p, Eigen::Vector3d(1.1, 0.9, 1.2));
+  const ObjectModel back = modelFromSource(sp.source, "m", sp.mass);
+  ASSERT_EQ(back.render_mesh.vertices.size(), sp.render_mesh.vertices.size());
+  for (std::size_t i = 0; i < sp.render_mesh.vertices.size(); ++i)
+    ASSERT_TRUE(back.render_mesh.vertices[i].isApprox(sp.render_mesh.vertices[i], 1e-12)) << i;
+  EXPECT_DOUBLE_EQ(back.mass, sp.mass);
+
+  for (const Eigen::Vector3d& bad :
+       {Eigen::Vector3d(0, 1, 1), Eigen::Vector3d(1, -1, 1), Eigen::Vector3d(1, 1, NAN)})
+    EXPECT_THROW(scaledModel(box, bad), SimError);
+  EXPECT_THROW(modelFromSource("scaled:1,2:procedural:box:1", "x", 0), SimError);
+}
+
 TEST(SimScene, SameSeedSameScene) {
   SceneParameters p;
   p.type = SceneType::kPile;

@@ -121,6 +121,15 @@ TEST(ExamplesFingerprint, FollowsEveryLabelParameterNotThreads) {
   q.search_widths = {0.5};
   q.search_tilts = {0.0, 0.2};
   EXPECT_NE(examplesFingerprint(q, 1, ""), search);
+  // Stretched meshes: 0 hashes as before (the unstretched caches stay valid), each value apart.
+  q = p;
+  q.mesh_scale = 0.0;
+  EXPECT_EQ(examplesFingerprint(q, 1, ""), base);
+  q.mesh_scale = 0.2;
+  const std::uint64_t stretched = examplesFingerprint(q, 1, "");
+  EXPECT_NE(stretched, base);
+  q.mesh_scale = 0.1;
+  EXPECT_NE(examplesFingerprint(q, 1, ""), stretched);
 }
 
 TEST(ExampleCache, RoundTripKeepsEveryField) {

@@ -2,6 +2,7 @@
 // examples, the quick end-to-end profile, and refusal of corrupt model folders.
 #include "haf_grasp/core/grasp_detector.hpp"
 #include "haf_grasp/io/cloud_io.hpp"
+#include "haf_grasp/sim/scene.hpp"
 #include "haf_grasp/training/pipeline.hpp"
 #include "test_util.hpp"
 
@@ -233,6 +234,40 @@ TEST(JudgedDataset, DeterministicAndThreadIndependent) {
     EXPECT_EQ(a.data.labels[i] > 0, a.success_votes[i] >= 2) << i;
     EXPECT_EQ(a.consistent[i] == 1, a.success_votes[i] == 0 || a.success_votes[i] == 3) << i;
   }
+}
+
+// Stretched meshes: a single-object scene of one 6 x 6 x 6 cm box "mesh", stretched per axis by
+// factors in [0.6, 1.4]: the same cloud for the same seed, another footprint than the box's own,
+// and within the stretch bounds (the box lies on a face: its top at 6 cm x [0.6, 1.4]).
+TEST(JudgedDataset, MeshScaleStretchesTheMeshesOfTheScenes) {
+  sim::ObjectSet meshes;
+  meshes.models = {std::make_shared<const sim::ObjectModel>(
+      sim::makeBoxModel("cube", Eigen::Vector3d::Constant(0.03), 0.2))};
+  JudgedDatasetParameters p;
+  p.mesh_fraction = 1.0;
+  p.mix = SceneMix{1, 0, 0, 0, 0};
+  p.threads = 1;
+  const sim::ObjectSet procedural = sim::ObjectSet::fromSpec("procedural:box");
+  auto top = [](const std::vector<Eigen::Vector3f>& c) {
+    float z = 0;
+    for (const auto& v : c) z = std::max(z, v.z());
+    return z;
+  };
+  const auto plain = sceneClouds(procedural, &meshes, p, 9, 0, 3);
+  p.mesh_scale = 0.4;
+  const auto a = sceneClouds(procedural, &meshes, p, 9, 0, 3);
+  const auto b = sceneClouds(procedural, &meshes, p, 9, 0, 3);
+  ASSERT_EQ(a.size(), 3u);
+  int differ = 0;
+  for (std::size_t s = 0; s < a.size(); ++s) {
+    ASSERT_FALSE(a[s].empty()) << s;
+    EXPECT_EQ(a[s], b[s]) << s;
+    EXPECT_NEAR(top(plain[s]), 0.06, 0.004) << s;
+    EXPECT_GT(top(a[s]), 0.06 * 0.6 - 0.004) << s;
+    EXPECT_LT(top(a[s]), 0.06 * 1.4 + 0.004) << s;
+    differ += std::abs(top(a[s]) - top(plain[s])) > 0.004;
+  }
+  EXPECT_GE(differ, 2);
 }
 
 TEST(JudgedDataset, VotesAreTheMajorityOfPerturbedJudgements) {
@@ -480,6 +515,7 @@ TEST(Pipeline, QuickProfileBeatsChanceAndShipsALoadableModel) {
   PipelineParameters p = PipelineParameters::quick();
   p.seed = 3;
   p.bench_rounds = 1;
+  p.trees_all_windows = true;  // full()'s trees: every unanimous window, class-weighted
   std::ostringstream log;
   const PipelineReport r = runPipeline(p, out, work, "training_test", log);
   EXPECT_GE(r.candidates, 70000);
@@ -506,6 +542,10 @@ TEST(Pipeline, QuickProfileBeatsChanceAndShipsALoadableModel) {
   EXPECT_GT(r.trees.test.accuracy(), 0.65) << log.str();
   EXPECT_EQ(r.trees.features, p.features + 196);
   EXPECT_EQ(r.trees.trees, p.boosting.trees);
+  // Every unanimous window, augmented (each at least 7 rows: itself, 3 mirror images, 2 height
+  // scales, 1 truncation), not the SVM's balanced subsample.
+  EXPECT_GE(r.trees.train_examples, 7 * r.train_data.unanimous);
+  EXPECT_GT(r.trees.train_examples, r.train_examples_augmented);
   EXPECT_GT(r.trees_haf.nodes, 0);
   EXPECT_GT(r.trees_raw.nodes, 0);
   const std::string manifest = readAll(out + "/MANIFEST.md");

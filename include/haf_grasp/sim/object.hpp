@@ -54,8 +54,14 @@ const std::vector<ProceduralKind>& allProceduralKinds();
 /// Generates one object of @p kind; the same (kind, seed) always gives the same model.
 ObjectModel makeProcedural(ProceduralKind kind, std::uint64_t seed);
 
-/// Recreates a model from its ObjectModel::source string (mesh path or procedural spec).
-/// @throw SimError as loadMeshModel, or kBadInput for an unknown source.
+/// @p m stretched by @p factors (> 0) along the object frame's x, y and z: render mesh,
+/// collision parts and mesh offset scaled, the mass by the volume factor (the product), the
+/// source "scaled:<fx>,<fy>,<fz>:<m's source>" so that modelFromSource rebuilds it.
+/// @throw SimError(kBadInput) if a factor is not finite and > 0.
+ObjectModel scaledModel(const ObjectModel& m, const Eigen::Vector3d& factors);
+
+/// Recreates a model from its ObjectModel::source string (mesh path, procedural spec, or a
+/// scaledModel of one). @throw SimError as loadMeshModel, or kBadInput for an unknown source.
 ObjectModel modelFromSource(const std::string& source, const std::string& name, double mass);
 
 /// Small deterministic PRNG helpers (splitmix64 + xoshiro-like mixing), identical on every

@@ -31,11 +31,18 @@ struct BoostingParameters {
 /// falls into bin (number of candidates < v), so "bin <= b" is "v <= candidate b".
 std::vector<double> binThresholds(std::vector<double> column, int max_bins);
 
-/// Fits an ensemble to rows @p x with labels @p y (+1 / -1).
+/// Fits an ensemble to rows @p x with labels @p y (+1 / -1). @p weights (optional, one per
+/// row, > 0) scale each row's gradient and hessian, as if the row were repeated that often;
+/// empty = every row weight 1. The start score is the weighted log-odds of the positives.
 /// @throw std::invalid_argument on an empty set, a label that is not +-1, a non-finite feature
-///        value, mismatched sizes or bad parameters.
+///        value, a weight that is not finite and > 0, mismatched sizes or bad parameters.
 TreeEnsemble trainBoostedTrees(const FeatureMatrix& x, const std::vector<int>& y,
-                               const BoostingParameters& params);
+                               const BoostingParameters& params,
+                               const std::vector<double>& weights = {});
+
+/// Per-row weights that give both classes of @p y the same total weight, summing to the row
+/// count (n / (2 n_class)); all 1 if a class is missing.
+std::vector<double> classBalanceWeights(const std::vector<int>& y);
 
 }  // namespace training
 }  // namespace haf_grasp

@@ -60,7 +60,11 @@ struct JudgedDatasetParameters {
   SceneMix mix;
   int min_objects = 3;  ///< objects per non-single scene, uniform in [min, max]
   int max_objects = 6;
-  double mesh_fraction = 0.5;      ///< share of scenes built from the mesh set (if one is given)
+  double mesh_fraction = 0.5;  ///< share of scenes built from the mesh set (if one is given)
+  /// > 0: in every mesh scene each mesh is stretched along its x, y and z by factors drawn
+  /// uniformly in [1 - mesh_scale, 1 + mesh_scale] (sim::scaledModel), so that the training
+  /// sees shapes between and beyond the meshes it has. 0 = the meshes as they are.
+  double mesh_scale = 0.0;
   int rolls_per_scene = 4;         ///< rolls judged per scene, random in [0, pi)
   int judged_per_roll = 6;         ///< windows judged per (scene, roll)
   double focused_fraction = 0.75;  ///< share of them drawn among "protruding" windows

@@ -70,6 +70,10 @@ struct PipelineParameters {
   /// set to 0 (withFlatTableCopies), so that a noise-free table is a table to them. 0: off
   /// (full(): 3 mm).
   double trees_flat_table = 0.0;
+  /// true: the trees train on every judged training window the split-vote rule keeps, weighted
+  /// so that both classes weigh the same (allWindowRows), instead of the SVM's balanced
+  /// subsample, which leaves out about half of the negatives (full(): true).
+  bool trees_all_windows = false;
   int eval_max_train = 4000;  ///< training examples of the Table 3/4 and 5.2 SVMs
   /// The detector's first stage (prefilter.svm, CascadeClassifier): fitted to the shipped
   /// model's decisions on windows of this many training scenes (0 = no prefilter), at this many
