@@ -29,7 +29,8 @@
 //                   the cells below MM millimetres set to 0, a noise-free table; default 3, with
 //                   --quick 0 = off) [--tree-windows all|balanced] (trees: every kept judged
 //                   window, class-weighted, or the SVM's balanced subsample; default all, with
-//                   --quick balanced)
+//                   --quick balanced) [--tree-features PERCENT] (share of the features each
+//                   tree may split on, redrawn per tree; default 100)
 //       the judge-labelled pipeline (src/training/pipeline.cpp): writes the model folder,
 //       MANIFEST.md and report.md with the paper's evaluations.
 //
@@ -205,7 +206,7 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   long features = -1, pool = -1, max_train = -1;
   long seed = 1, train_scenes = -1, test_scenes = -1, search_scenes = -1, search_test_scenes = -1,
        bench_rounds = -1, threads = 0, prefilter_scenes = -1, votes = -1, hard = -1, views = -1,
-       mesh_scale = -1;
+       mesh_scale = -1, tree_features = -1;
   std::string split, camera, labels, classifier, tree_windows;
   long trees = -1, tree_depth = -1, flat_mm = -1;
   std::vector<std::pair<std::string, std::string>> bench_models;
@@ -274,6 +275,8 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
       tree_depth = parseInt(a, value(), 1, 30);
     else if (a == "--trees-flat-table")
       flat_mm = parseInt(a, value(), 0, 50);
+    else if (a == "--tree-features")
+      tree_features = parseInt(a, value(), 1, 100);
     else if (a == "--tree-windows")
       tree_windows = value();
     else if (a == "--bench-model") {
@@ -323,6 +326,7 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   if (tree_depth > 0) p.boosting.max_depth = static_cast<int>(tree_depth);
   if (flat_mm >= 0) p.trees_flat_table = flat_mm / 1000.0;
   if (mesh_scale >= 0) p.train_data.mesh_scale = mesh_scale / 100.0;
+  if (tree_features > 0) p.boosting.feature_fraction = tree_features / 100.0;
   if (!tree_windows.empty() && tree_windows != "all" && tree_windows != "balanced")
     throw UsageError("--tree-windows must be all or balanced");
   if (!tree_windows.empty()) p.trees_all_windows = tree_windows == "all";

@@ -64,8 +64,8 @@ BinnedRows binRows(const FeatureMatrix& x, int max_bins, int threads) {
 class TreeGrower {
  public:
   TreeGrower(const BinnedRows& rows, const std::vector<double>& g, const std::vector<double>& h,
-             const BoostingParameters& p)
-      : rows_(rows), g_(g), h_(h), p_(p) {}
+             const std::vector<char>& use_feature, const BoostingParameters& p)
+      : rows_(rows), g_(g), h_(h), use_(use_feature), p_(p) {}
 
   // Appends the tree's nodes to `nodes` and adds its leaf values to `score` of its rows.
   void grow(std::vector<int>& order, std::vector<TreeNode>& nodes, std::vector<double>& score) {
@@ -105,6 +105,7 @@ class TreeGrower {
     std::vector<Split> best(static_cast<std::size_t>(rows_.d));
     parallelFor(rows_.d, p_.threads, [&](int j0, int j1) {
       for (int j = j0; j < j1; ++j) {
+        if (!use_[static_cast<std::size_t>(j)]) continue;
         Bin left;
         const Bin* hj = hist.data() + offset(j);
         Split& s = best[static_cast<std::size_t>(j)];
@@ -168,12 +169,34 @@ class TreeGrower {
   const BinnedRows& rows_;
   const std::vector<double>& g_;
   const std::vector<double>& h_;
+  const std::vector<char>& use_;
   const BoostingParameters& p_;
   std::vector<int>* order_ = nullptr;
   std::vector<TreeNode>* nodes_ = nullptr;
   std::vector<double>* score_ = nullptr;
   int root_ = 0;
 };
+
+// Seeded draw with probability `fraction` for item i of kind k (0 rows, 1 features) of tree t.
+bool drawn(std::uint64_t seed, int t, int k, std::size_t i, double fraction) {
+  if (fraction >= 1.0) return true;
+  std::uint64_t z = seed * 0x9E3779B97F4A7C15ull +
+                    static_cast<std::uint64_t>(t) * 0xD1B54A32D192ED03ull +
+                    static_cast<std::uint64_t>(k) * 0x8CB92BA72F3D8DD7ull + i;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * 0x1.0p-53 < fraction;
+}
+
+// The leaf value of the tree at nodes[root] for row i of x.
+double treeValue(const std::vector<TreeNode>& nodes, int root, const FeatureMatrix& x,
+                 Eigen::Index i) {
+  const TreeNode* t = &nodes[static_cast<std::size_t>(root)];
+  const TreeNode* n = t;
+  while (n->feature >= 0) n = t + (x(i, n->feature) <= n->threshold ? n->left : n->right);
+  return n->value;
+}
 
 }  // namespace
 
@@ -188,6 +211,8 @@ void BoostingParameters::validate() const {
   if (min_leaf < 1) bad("min_leaf must be >= 1");
   if (!(min_hessian >= 0 && std::isfinite(min_hessian))) bad("min_hessian must be >= 0");
   if (!(l2 >= 0 && std::isfinite(l2))) bad("l2 must be >= 0");
+  if (!(row_fraction > 0 && row_fraction <= 1)) bad("row_fraction must be in (0, 1]");
+  if (!(feature_fraction > 0 && feature_fraction <= 1)) bad("feature_fraction must be in (0, 1]");
 }
 
 std::vector<double> binThresholds(std::vector<double> column, int max_bins) {
@@ -257,17 +282,29 @@ TreeEnsemble trainBoostedTrees(const FeatureMatrix& x, const std::vector<int>& y
   const double pos = std::clamp(positives / total, 1e-6, 1 - 1e-6);
   m.base = std::log(pos / (1 - pos));
   std::vector<double> score(static_cast<std::size_t>(n), m.base), g(score.size()), h(score.size());
-  std::vector<int> order(score.size());
+  std::vector<int> order;
+  std::vector<char> sampled(score.size()), use_feature(static_cast<std::size_t>(rows.d));
   for (int t = 0; t < p.trees; ++t) {
+    order.clear();
     for (std::size_t i = 0; i < score.size(); ++i) {
       const double prob = 1.0 / (1.0 + std::exp(-score[i]));
       const double w = weights.empty() ? 1.0 : weights[i];
       g[i] = w * (prob - (y[i] > 0 ? 1.0 : 0.0));
       h[i] = w * std::max(prob * (1.0 - prob), 1e-16);
-      order[i] = static_cast<int>(i);
+      sampled[i] = drawn(p.seed, t, 0, i, p.row_fraction);
+      if (sampled[i]) order.push_back(static_cast<int>(i));
     }
-    m.roots.push_back(static_cast<int>(m.nodes.size()));
-    TreeGrower(rows, g, h, p).grow(order, m.nodes, score);
+    for (std::size_t j = 0; j < use_feature.size(); ++j)
+      use_feature[j] = drawn(p.seed, t, 1, j, p.feature_fraction);
+    const int root = static_cast<int>(m.nodes.size());
+    m.roots.push_back(root);
+    if (!order.empty())
+      TreeGrower(rows, g, h, use_feature, p).grow(order, m.nodes, score);
+    else
+      m.nodes.push_back(TreeNode{});
+    // The rows the tree was not grown on get its value too.
+    for (std::size_t i = 0; i < score.size(); ++i)
+      if (!sampled[i]) score[i] += treeValue(m.nodes, root, x, static_cast<Eigen::Index>(i));
   }
   m.validate();
   return m;

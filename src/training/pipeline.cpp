@@ -265,6 +265,10 @@ PipelineParameters PipelineParameters::full() {
   // Every unanimous training window, class-weighted, not the SVM's balanced half: on the
   // 600-scene cache, 88.1 -> 89.1 % test accuracy (89.3 -> 89.5 % on a validation split).
   p.trees_all_windows = true;
+  // Every feature for every tree: per-tree feature subsampling (boosting.feature_fraction,
+  // --tree-features) gave 88.8 / 88.9 / 89.0 / 88.6 % on the last 25 % of the training windows
+  // for 100 / 70 / 50 / 30 %, and with 50 % 90.1 / 89.6 / 88.5 % on the test split for seeds
+  // 1 / 2 / 3 against 89.4 % without: no gain, only seed spread.
   return p;
 }
 
@@ -733,6 +737,7 @@ PipelineReport runPipeline(const PipelineParameters& pin, const std::string& out
   p.train_data.threads = p.test_data.threads = p.train.threads = p.threads;
   p.search_data.threads = p.search_test_data.threads = p.threads;
   p.boosting.threads = p.threads;
+  p.boosting.seed = p.seed;
   if (p.features < 1) throw std::runtime_error("features must be >= 1");
   if (p.feature_counts.empty()) throw std::runtime_error("feature_counts must not be empty");
   std::filesystem::create_directories(out_dir);

@@ -275,7 +275,14 @@ void writeTrees(std::ostream& md, const PipelineReport& rep) {
      << "| item | value |\n|---|---|\n"
      << "| trees | " << t.trees << ", depth <= " << b.max_depth << ", learning rate "
      << b.learning_rate << ", <= " << b.max_bins << " bins per feature, >= " << b.min_leaf
-     << " rows per leaf, L2 " << b.l2 << " |\n"
+     << " rows per leaf, L2 " << b.l2
+     << (b.feature_fraction < 1 ? ", each tree splits on a seeded " +
+                                      fixed(100 * b.feature_fraction, 0) + " % of the features"
+                                : std::string())
+     << (b.row_fraction < 1
+             ? ", each tree grown on a seeded " + fixed(100 * b.row_fraction, 0) + " % of the rows"
+             : std::string())
+     << " |\n"
      << "| nodes | " << t.nodes << " |\n"
      << "| training rows | " << t.train_examples << " (" << fixed(t.train_seconds, 0) << " s) |\n"
      << "| test accuracy / precision / recall / F1 | " << pct(t.test.accuracy()) << " / "

@@ -139,6 +139,66 @@ TEST(Boosting, LearnsXorWithDepthTwoAndTheSameModelOnAnyThreadCount) {
   }
 }
 
+// Stochastic boosting: each tree on about half the rows and two of the three features still
+// learns the XOR (the rows left out of a tree get its value too, else their gradients go
+// stale), the same model for the same seed on any thread count, another for another seed.
+TEST(Boosting, RowAndFeatureSubsamplingLearnsXorAndIsSeeded) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  FeatureMatrix x(600, 3);
+  std::vector<int> y(600);
+  for (int i = 0; i < 600; ++i) {
+    for (int j = 0; j < 3; ++j) x(i, j) = u(rng);
+    y[static_cast<std::size_t>(i)] = (x(i, 0) > 0) == (x(i, 1) > 0) ? 1 : -1;
+  }
+  BoostingParameters p;
+  p.trees = 120;
+  p.max_depth = 3;
+  p.min_leaf = 5;
+  p.row_fraction = 0.5;
+  p.feature_fraction = 0.67;
+  p.threads = 1;
+  const TreeEnsemble one = trainBoostedTrees(x, y, p);
+  int right = 0;
+  for (int i = 0; i < 600; ++i)
+    right += (one.decide(x.row(i).data()) > 0) == (y[static_cast<std::size_t>(i)] > 0);
+  EXPECT_GE(right, 576);  // 96 %
+  p.threads = 2;
+  const TreeEnsemble two = trainBoostedTrees(x, y, p);
+  ASSERT_EQ(two.nodes.size(), one.nodes.size());
+  for (std::size_t i = 0; i < one.nodes.size(); ++i)
+    EXPECT_EQ(two.nodes[i].value, one.nodes[i].value);
+  p.seed = 2;
+  const TreeEnsemble other = trainBoostedTrees(x, y, p);
+  bool differs = other.nodes.size() != one.nodes.size();
+  for (std::size_t i = 0; !differs && i < one.nodes.size(); ++i)
+    differs = other.nodes[i].value != one.nodes[i].value;
+  EXPECT_TRUE(differs);
+}
+
+// With noisy labels the ensemble converges to the log-odds of each side: 80 % positive for
+// x > 0 gives log(0.8 / 0.2) = log 4, 20 % for x < 0 gives -log 4. Rows left out of a tree must
+// still get its value; if they did not, their gradients would go stale and every later tree
+// would add to the sum again, overshooting to about twice that.
+TEST(Boosting, RowSubsamplingConvergesToTheLogOdds) {
+  FeatureMatrix x(1000, 1);
+  std::vector<int> y(1000);
+  for (int i = 0; i < 1000; ++i) {
+    x(i, 0) = (i - 499.5) / 500.0;
+    const bool majority = i % 5 != 0;
+    y[static_cast<std::size_t>(i)] = (x(i, 0) > 0) == majority ? 1 : -1;
+  }
+  BoostingParameters p = stump(0);
+  p.trees = 60;
+  p.learning_rate = 0.3;
+  p.min_leaf = 200;
+  p.row_fraction = 0.5;
+  const TreeEnsemble m = trainBoostedTrees(x, y, p);
+  const double right = 0.5, left = -0.5;
+  EXPECT_NEAR(m.decide(&right), std::log(4.0), 0.15);
+  EXPECT_NEAR(m.decide(&left), -std::log(4.0), 0.15);
+}
+
 TEST(Boosting, BadInputIsRefusedWithTheReason) {
   const FeatureMatrix x = column({0, 1});
   const BoostingParameters p = stump(0);
@@ -165,6 +225,9 @@ TEST(Boosting, BadInputIsRefusedWithTheReason) {
   bad([](BoostingParameters& q) { q.min_leaf = 0; }, "min_leaf must be >= 1");
   bad([](BoostingParameters& q) { q.l2 = -1; }, "l2 must be >= 0");
   bad([](BoostingParameters& q) { q.max_depth = -1; }, "max_depth must be 0..30");
+  bad([](BoostingParameters& q) { q.row_fraction = 0; }, "row_fraction must be in (0, 1]");
+  bad([](BoostingParameters& q) { q.feature_fraction = 1.5; },
+      "feature_fraction must be in (0, 1]");
 }
 
 // The trees' flat-table copies: every cell with |height| < the limit becomes exactly 0 in the

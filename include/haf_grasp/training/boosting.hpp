@@ -6,6 +6,7 @@
 #include "haf_grasp/core/features.hpp"
 #include "haf_grasp/core/tree_ensemble.hpp"
 
+#include <cstdint>
 #include <vector>
 
 namespace haf_grasp {
@@ -22,7 +23,12 @@ struct BoostingParameters {
   int min_leaf = 20;           ///< rows a leaf must keep
   double min_hessian = 1e-3;   ///< sum of p (1 - p) a leaf must keep
   double l2 = 1.0;             ///< L2 penalty on leaf values (lambda)
-  int threads = 0;             ///< features scanned in parallel; 0 = hardware concurrency
+  /// Stochastic boosting (Friedman 2002): each tree is grown on a seeded share of the rows and
+  /// may split on a seeded share of the features (both redrawn per tree); 1 = all.
+  double row_fraction = 1.0;
+  double feature_fraction = 1.0;
+  std::uint64_t seed = 1;  ///< of those draws
+  int threads = 0;         ///< features scanned in parallel; 0 = hardware concurrency
   /// @throw std::invalid_argument saying which value is out of range.
   void validate() const;
 };
