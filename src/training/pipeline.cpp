@@ -229,7 +229,9 @@ PipelineParameters PipelineParameters::full() {
   // 4 points of vertical test accuracy), hence a second model.
   addSearchData(p, 120, 30);
   // The training scenes' meshes stretched per axis by up to +-20 % (the search scenes' and the
-  // held-out test meshes are not): shapes the 44 training meshes do not have.
+  // held-out test meshes are not): shapes the 44 training meshes do not have. The trees on
+  // every window: 88.9 -> 89.4 % test accuracy; haf-top 100 held-out rounds 96.1 / 81.4 / 89.0
+  // -> 97.3 / 85.3 / 89.5 % GSR (README).
   p.train_data.mesh_scale = 0.2;
   p.candidates.count = 75000;
   p.candidates.shaf_fraction = 0.05;
@@ -263,7 +265,7 @@ PipelineParameters PipelineParameters::full() {
   p.shipped = Shipped::kTrees;
   p.trees_flat_table = 0.003;
   // Every unanimous training window, class-weighted, not the SVM's balanced half: on the
-  // 600-scene cache, 88.1 -> 89.1 % test accuracy (89.3 -> 89.5 % on a validation split).
+  // 600-scene cache, 88.6 -> 89.1 % test accuracy (89.3 -> 89.5 % on a validation split).
   p.trees_all_windows = true;
   // Every feature for every tree: per-tree feature subsampling (boosting.feature_fraction,
   // --tree-features) gave 88.8 / 88.9 / 89.0 / 88.6 % on the last 25 % of the training windows
