@@ -31,6 +31,26 @@ BoostingParameters stump(double l2) {
   return p;
 }
 
+// n rows of 3 features uniform in [-1, 1], labelled by the XOR of the first two's signs.
+void xorRows(unsigned seed, int n, FeatureMatrix& x, std::vector<int>& y) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  x.resize(n, 3);
+  y.assign(static_cast<std::size_t>(n), 0);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < 3; ++j) x(i, j) = u(rng);
+    y[static_cast<std::size_t>(i)] = (x(i, 0) > 0) == (x(i, 1) > 0) ? 1 : -1;
+  }
+}
+
+// Rows of x whose sign of m's decision is their label's.
+int rightCount(const TreeEnsemble& m, const FeatureMatrix& x, const std::vector<int>& y) {
+  int right = 0;
+  for (Eigen::Index i = 0; i < x.rows(); ++i)
+    right += (m.decide(x.row(i).data()) > 0) == (y[static_cast<std::size_t>(i)] > 0);
+  return right;
+}
+
 }  // namespace
 
 TEST(Boosting, BinThresholdsAreMidpointsBetweenDistinctValues) {
@@ -111,23 +131,16 @@ TEST(Boosting, MinLeafAndDepthZeroLeaveOneLeaf) {
 // XOR of the signs of two features: no single feature predicts it, two levels of splits do
 // (greedy growth needs a few more: the first split of a balanced XOR gains almost nothing).
 TEST(Boosting, LearnsXorWithDepthTwoAndTheSameModelOnAnyThreadCount) {
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> u(-1, 1);
-  FeatureMatrix x(400, 3);
-  std::vector<int> y(400);
-  for (int i = 0; i < 400; ++i) {
-    for (int j = 0; j < 3; ++j) x(i, j) = u(rng);
-    y[static_cast<std::size_t>(i)] = (x(i, 0) > 0) == (x(i, 1) > 0) ? 1 : -1;
-  }
+  FeatureMatrix x;
+  std::vector<int> y;
+  xorRows(5, 400, x, y);
   BoostingParameters p;
   p.trees = 50;
   p.max_depth = 3;
   p.min_leaf = 5;
   p.threads = 1;
   const TreeEnsemble one = trainBoostedTrees(x, y, p);
-  int right = 0;
-  for (int i = 0; i < 400; ++i)
-    right += (one.decide(x.row(i).data()) > 0) == (y[static_cast<std::size_t>(i)] > 0);
+  const int right = rightCount(one, x, y);
   EXPECT_GE(right, 392);  // 98 %
   p.threads = 3;
   const TreeEnsemble three = trainBoostedTrees(x, y, p);
@@ -143,14 +156,9 @@ TEST(Boosting, LearnsXorWithDepthTwoAndTheSameModelOnAnyThreadCount) {
 // learns the XOR (the rows left out of a tree get its value too, else their gradients go
 // stale), the same model for the same seed on any thread count, another for another seed.
 TEST(Boosting, RowAndFeatureSubsamplingLearnsXorAndIsSeeded) {
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(-1, 1);
-  FeatureMatrix x(600, 3);
-  std::vector<int> y(600);
-  for (int i = 0; i < 600; ++i) {
-    for (int j = 0; j < 3; ++j) x(i, j) = u(rng);
-    y[static_cast<std::size_t>(i)] = (x(i, 0) > 0) == (x(i, 1) > 0) ? 1 : -1;
-  }
+  FeatureMatrix x;
+  std::vector<int> y;
+  xorRows(7, 600, x, y);
   BoostingParameters p;
   p.trees = 120;
   p.max_depth = 3;
@@ -159,9 +167,7 @@ TEST(Boosting, RowAndFeatureSubsamplingLearnsXorAndIsSeeded) {
   p.feature_fraction = 0.67;
   p.threads = 1;
   const TreeEnsemble one = trainBoostedTrees(x, y, p);
-  int right = 0;
-  for (int i = 0; i < 600; ++i)
-    right += (one.decide(x.row(i).data()) > 0) == (y[static_cast<std::size_t>(i)] > 0);
+  const int right = rightCount(one, x, y);
   EXPECT_GE(right, 576);  // 96 %
   p.threads = 2;
   const TreeEnsemble two = trainBoostedTrees(x, y, p);
