@@ -75,14 +75,16 @@ TreeNode readNode(LineReader& r) {
 
 }  // namespace
 
+double TreeEnsemble::treeValue(int k, const double* row) const {
+  const TreeNode* t = &nodes[static_cast<std::size_t>(roots[static_cast<std::size_t>(k)])];
+  const TreeNode* n = t;
+  while (n->feature >= 0) n = t + (row[n->feature] <= n->threshold ? n->left : n->right);
+  return n->value;
+}
+
 double TreeEnsemble::decide(const double* row) const {
   double sum = base;
-  for (int root : roots) {
-    const TreeNode* t = &nodes[static_cast<std::size_t>(root)];
-    const TreeNode* n = t;
-    while (n->feature >= 0) n = t + (row[n->feature] <= n->threshold ? n->left : n->right);
-    sum += n->value;
-  }
+  for (int k = 0; k < treeCount(); ++k) sum += treeValue(k, row);
   return sum;
 }
 

@@ -189,15 +189,6 @@ bool drawn(std::uint64_t seed, int t, int k, std::size_t i, double fraction) {
   return static_cast<double>(z >> 11) * 0x1.0p-53 < fraction;
 }
 
-// The leaf value of the tree at nodes[root] for row i of x.
-double treeValue(const std::vector<TreeNode>& nodes, int root, const FeatureMatrix& x,
-                 Eigen::Index i) {
-  const TreeNode* t = &nodes[static_cast<std::size_t>(root)];
-  const TreeNode* n = t;
-  while (n->feature >= 0) n = t + (x(i, n->feature) <= n->threshold ? n->left : n->right);
-  return n->value;
-}
-
 }  // namespace
 
 void BoostingParameters::validate() const {
@@ -304,7 +295,7 @@ TreeEnsemble trainBoostedTrees(const FeatureMatrix& x, const std::vector<int>& y
       m.nodes.push_back(TreeNode{});
     // The rows the tree was not grown on get its value too.
     for (std::size_t i = 0; i < score.size(); ++i)
-      if (!sampled[i]) score[i] += treeValue(m.nodes, root, x, static_cast<Eigen::Index>(i));
+      if (!sampled[i]) score[i] += m.treeValue(t, x.row(static_cast<Eigen::Index>(i)).data());
   }
   m.validate();
   return m;

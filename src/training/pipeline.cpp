@@ -111,15 +111,15 @@ TreeRows allWindowRows(const PipelineParameters& p, const JudgedDataset& raw) {
   return withFlatCopies(std::move(rows), std::move(w), p.trees_flat_table);
 }
 
-/// Boosts trees on every row of `tr` (Splits::trees), writes features.txt and model.trees into
-/// `dir` (when given), evaluates on `test`.
-TreeScore treesTrainAndTest(const std::string& name, const TreeRows& tr, const Dataset& test,
+/// Boosts trees on every row of `rows` (Splits::treeData, with `weights`, empty = 1), writes
+/// features.txt and model.trees into `dir` (when given), evaluates on `test`.
+TreeScore treesTrainAndTest(const std::string& name, const Dataset& rows,
+                            const std::vector<double>& weights, const Dataset& test,
                             const FeatureSet& features, const BoostingParameters& bp,
                             const std::string& dir, const Dataset* test_all = nullptr) {
   const auto t0 = Clock::now();
-  const Dataset& rows = tr.rows;
   const TreeEnsemble m =
-      trainBoostedTrees(computeFeatures(rows, features), rows.labels, bp, tr.weights);
+      trainBoostedTrees(computeFeatures(rows, features), rows.labels, bp, weights);
   TreeScore s;
   s.name = name;
   s.train_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -397,7 +397,8 @@ struct Splits {
   Dataset train;            ///< augmented training rows
   std::vector<int> source;  ///< CV folds keep the augmented copies of a window together
   int split_windows = 0;    ///< split-vote windows among the judged training windows
-  TreeRows trees;           ///< the trees' rows: allWindowRows or the SVM's rows
+  TreeRows trees;           ///< the trees' own rows (allWindowRows, flat copies); empty: `train`
+  const Dataset& treeData() const { return trees.rows.size() > 0 ? trees.rows : train; }
 };
 
 // Keeps every augmented copy of a unanimous window and a seeded split_weight share of the
@@ -433,8 +434,10 @@ Splits makeSplits(const PipelineParameters& p, const Examples& e) {
   s.train = augment(s.train_bal.data, p.augment, &s.source);
   if (!drop && s.split_windows > 0) downWeightSplit(p, s);
   // The trees: every kept window (trees_all_windows), or the SVM's rows; flat-table copies.
-  s.trees = p.trees_all_windows ? allWindowRows(p, e.train_raw)
-                                : withFlatCopies(s.train, {}, p.trees_flat_table);
+  if (p.trees_all_windows)
+    s.trees = allWindowRows(p, e.train_raw);
+  else if (p.trees_flat_table > 0)
+    s.trees = withFlatCopies(s.train, {}, p.trees_flat_table);
   return s;
 }
 
@@ -680,9 +683,9 @@ void trainSearchModel(const PipelineParameters& p, const Examples& e, const std:
     rep.search_prefilter = fitPrefilter(p, e.procedural, e.mesh_train, selected, dir, scenes);
   }
   log << "haf_train: boosting the search model's trees\n" << std::flush;
-  rep.search_trees =
-      treesTrainAndTest("search model, trees", sp.trees, sp.test.data, withRawHeights(selected),
-                        p.boosting, trees_dir + "/search", &sp.test_all.data);
+  rep.search_trees = treesTrainAndTest("search model, trees", sp.treeData(), sp.trees.weights,
+                                       sp.test.data, withRawHeights(selected), p.boosting,
+                                       trees_dir + "/search", &sp.test_all.data);
   if (e.search_test_raw.data.size() == 0) return;
   const JudgedDataset t = balanced(e.search_test_raw, p.seed + 3, true);
   rep.search_test_examples = static_cast<int>(t.data.size());
@@ -707,14 +710,15 @@ void boostTrees(const PipelineParameters& p, const Splits& sp, const FeatureSet&
       << p.boosting.max_depth << ")\n"
       << std::flush;
   const bool shipped = p.shipped == PipelineParameters::Shipped::kTrees;
-  const TreeRows& rows = sp.trees;  // the three sets of trees share one set of rows
+  const Dataset& rows = sp.treeData();  // the three sets of trees share one set of rows
+  const std::vector<double>& w = sp.trees.weights;
   rep.trees = treesTrainAndTest(
       shipped ? "HAF+SHAF and raw heights, trees (shipped)" : "HAF+SHAF and raw heights, trees",
-      rows, sp.test.data, withRawHeights(selected), p.boosting, trees_dir, &sp.test_all.data);
-  rep.trees_haf = treesTrainAndTest("HAF+SHAF, trees", rows, sp.test.data, selected, p.boosting, "",
-                                    &sp.test_all.data);
+      rows, w, sp.test.data, withRawHeights(selected), p.boosting, trees_dir, &sp.test_all.data);
+  rep.trees_haf = treesTrainAndTest("HAF+SHAF, trees", rows, w, sp.test.data, selected, p.boosting,
+                                    "", &sp.test_all.data);
   rep.trees_raw =
-      treesTrainAndTest("raw 14x14 heights, trees", rows, sp.test.data,
+      treesTrainAndTest("raw 14x14 heights, trees", rows, w, sp.test.data,
                         rawHeightFeatures(selected.window()), p.boosting, "", &sp.test_all.data);
 }
 

@@ -43,6 +43,8 @@ struct TreeEnsemble {
   int treeCount() const { return static_cast<int>(roots.size()); }
   /// Decision value of one row of `features` values.
   double decide(const double* row) const;
+  /// Tree k's leaf value for @p row (the plain walk; decide() sums it over the trees).
+  double treeValue(int k, const double* row) const;
   /// @throw std::invalid_argument (saying what is wrong) if a child index is out of its tree,
   ///        not after its parent, a split feature is out of range, or a value is not finite.
   void validate() const;
