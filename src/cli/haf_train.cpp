@@ -30,7 +30,11 @@
 //                   --quick 0 = off) [--tree-windows all|balanced] (trees: every kept judged
 //                   window, class-weighted, or the SVM's balanced subsample; default all, with
 //                   --quick balanced) [--tree-features PERCENT] (share of the features each
-//                   tree may split on, redrawn per tree; default 100)
+//                   tree may split on, redrawn per tree; default 100) [--tree-shape on|off]
+//                   (trees: also the window-shape features, highest cells of the finger
+//                   bands and their differences; default on, with --quick off)
+//                   [--search-tree-shape on|off] (the same for the search model's trees;
+//                   default off)
 //       the judge-labelled pipeline (src/training/pipeline.cpp): writes the model folder,
 //       MANIFEST.md and report.md with the paper's evaluations.
 //
@@ -207,7 +211,7 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   long seed = 1, train_scenes = -1, test_scenes = -1, search_scenes = -1, search_test_scenes = -1,
        bench_rounds = -1, threads = 0, prefilter_scenes = -1, votes = -1, hard = -1, views = -1,
        mesh_scale = -1, tree_features = -1;
-  std::string split, camera, labels, classifier, tree_windows;
+  std::string split, camera, labels, classifier, tree_windows, tree_shape, search_tree_shape;
   long trees = -1, tree_depth = -1, flat_mm = -1;
   std::vector<std::pair<std::string, std::string>> bench_models;
   for (ArgWalker w(args); !w.done(); w.next()) {
@@ -279,6 +283,10 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
       tree_features = parseInt(a, value(), 1, 100);
     else if (a == "--tree-windows")
       tree_windows = value();
+    else if (a == "--tree-shape")
+      tree_shape = value();
+    else if (a == "--search-tree-shape")
+      search_tree_shape = value();
     else if (a == "--bench-model") {
       const std::string v = value();
       const auto eq = v.find('=');
@@ -330,6 +338,12 @@ int judgedModel(const std::vector<std::string>& args, const std::string& command
   if (!tree_windows.empty() && tree_windows != "all" && tree_windows != "balanced")
     throw UsageError("--tree-windows must be all or balanced");
   if (!tree_windows.empty()) p.trees_all_windows = tree_windows == "all";
+  if (!tree_shape.empty() && tree_shape != "on" && tree_shape != "off")
+    throw UsageError("--tree-shape must be on or off");
+  if (!tree_shape.empty()) p.trees_shape_features = tree_shape == "on";
+  if (!search_tree_shape.empty() && search_tree_shape != "on" && search_tree_shape != "off")
+    throw UsageError("--search-tree-shape must be on or off");
+  if (!search_tree_shape.empty()) p.search_trees_shape_features = search_tree_shape == "on";
   if (!split.empty())
     p.split_votes = split == "drop" ? PipelineParameters::SplitVotes::kDrop
                                     : PipelineParameters::SplitVotes::kDownWeight;

@@ -6,11 +6,16 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
 namespace haf_grasp {
 namespace {
+
+constexpr unsigned char kHafCode = static_cast<unsigned char>(Feature::Type::kHaf);
+constexpr unsigned char kMaxCode = static_cast<unsigned char>(Feature::Type::kMax);
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool overlaps(const Rect& a, const Rect& b) {
   return a.r0 <= b.r1 && b.r0 <= a.r1 && a.c0 <= b.c1 && b.c0 <= a.c1;
@@ -32,15 +37,21 @@ struct LanesOf<4> {
 template <int L>
 using Lanes = typename LanesOf<L>::type;
 
+// Each distinct rectangle of the set is summed once per chunk of L windows (into `sums`,
+// distinct x L); the features then combine those sums. The raw heights, the MAX cells and the
+// centre block of the relative heights share most of their rectangles.
 struct RunProgram {
-  const int* dr0;  // per region: corner offsets and weight (structure of arrays)
+  const int* dr0;  // per distinct rectangle: corner offsets (structure of arrays)
   const int* dc0;
   const int* dr1;
   const int* dc1;
-  const double* weight;
-  const int* first;  // per feature, plus end sentinel
-  const unsigned char* is_haf;
+  int distinct;
+  const double* weight;       // per region of a feature
+  const int* rect;            // per region of a feature: its distinct rectangle
+  const int* first;           // per feature, plus end sentinel
+  const unsigned char* type;  // per feature: Feature::Type as a number
   int features;
+  double* sums;
 };
 
 // Sum of region k for the L windows (no vector is passed by value: that would change the ABI).
@@ -55,24 +66,53 @@ __attribute__((always_inline)) inline void rectLanes(const RunProgram& p, int k,
   out = c11 - c01 - c10 + c00;
 }
 
+// Region k of a feature: the sum of its rectangle, computed at the start of the chunk.
+template <int L>
+__attribute__((always_inline)) inline void regionLanes(const RunProgram& p, int k, Lanes<L>& out) {
+  std::memcpy(&out, p.sums + static_cast<std::size_t>(p.rect[k]) * L, sizeof out);
+}
+
 template <int L>
 __attribute__((always_inline)) inline void runLanes(const RunProgram& p, const double* base,
                                                     std::size_t stride, double* tmp) {
+  for (int q = 0; q < p.distinct; ++q) {
+    Lanes<L> sum;
+    rectLanes<L>(p, q, base, stride, sum);
+    std::memcpy(p.sums + static_cast<std::size_t>(q) * L, &sum, sizeof sum);
+  }
   for (int i = 0; i < p.features; ++i) {
     const int k0 = p.first[i], k1 = p.first[i + 1];
     Lanes<L> v;
-    if (p.is_haf[i]) {
+    if (p.type[i] == kHafCode) {
       v = Lanes<L>{} + 0.0;
       for (int k = k0; k < k1; ++k) {
         Lanes<L> s;
-        rectLanes<L>(p, k, base, stride, s);
+        regionLanes<L>(p, k, s);
         v += p.weight[k] * s;
       }
+    } else if (p.type[i] == kMaxCode) {
+      // One 1 x 1 region per cell; the same comparisons as evaluate(), lane by lane (vector
+      // selects).
+      // compile() puts the +1 cells first.
+      const Lanes<L> none = Lanes<L>{} - kInf;
+      Lanes<L> plus = none, minus = none;
+      int k = k0;
+      for (; k < k1 && p.weight[k] > 0.0; ++k) {
+        Lanes<L> c;
+        regionLanes<L>(p, k, c);
+        plus = c > plus ? c : plus;
+      }
+      for (; k < k1; ++k) {
+        Lanes<L> c;
+        regionLanes<L>(p, k, c);
+        minus = c > minus ? c : minus;
+      }
+      v = plus - (minus == none ? Lanes<L>{} : minus);
     } else {
       Lanes<L> a, g, b;
-      rectLanes<L>(p, k0, base, stride, a);
-      rectLanes<L>(p, k0 + 1, base, stride, g);
-      rectLanes<L>(p, k0 + 2, base, stride, b);
+      regionLanes<L>(p, k0, a);
+      regionLanes<L>(p, k0 + 1, g);
+      regionLanes<L>(p, k0 + 2, b);
       const Lanes<L> ga = g - a, gb = g - b;
       // min(g - a, g - b) as std::min picks it, and g > a && g > b <=> that minimum > 0 (a
       // difference of finite doubles is 0 only when they are equal). Plain loops: GCC turns
@@ -128,7 +168,19 @@ void Feature::validate(int window) const {
                                   " window");
     }
   }
-  if (type == Type::kHaf) {
+  if (type == Type::kMax) {
+    if (regions.empty() || regions.size() > 4)
+      throw std::invalid_argument("a MAX needs 1 to 4 regions, got " +
+                                  std::to_string(regions.size()));
+    if (weights.size() != regions.size())
+      throw std::invalid_argument("a MAX needs one weight per region");
+    bool plus = false;
+    for (double w : weights) {
+      if (w != 1.0 && w != -1.0) throw std::invalid_argument("MAX weights must be +1 or -1");
+      plus = plus || w > 0.0;
+    }
+    if (!plus) throw std::invalid_argument("a MAX needs a region weighted +1");
+  } else if (type == Type::kHaf) {
     if (regions.size() < 2 || regions.size() > 4)
       throw std::invalid_argument("a HAF needs 2 to 4 regions, got " +
                                   std::to_string(regions.size()));
@@ -165,27 +217,45 @@ FeatureSet::FeatureSet(int window, std::vector<Feature> features)
 void FeatureSet::compile() {
   regions_.clear();
   first_region_.clear();
-  is_haf_.clear();
+  type_.clear();
   for (const Feature& f : features_) {
     first_region_.push_back(static_cast<int>(regions_.size()));
-    is_haf_.push_back(f.type == Feature::Type::kHaf ? 1 : 0);
+    type_.push_back(static_cast<unsigned char>(f.type));
     for (std::size_t k = 0; k < f.regions.size(); ++k) {
       const Rect& r = f.regions[k];
-      const double w = f.type == Feature::Type::kHaf ? f.weights[k] : 1.0;
-      regions_.push_back({r.r0, r.c0, r.r1 + 1, r.c1 + 1, w});
+      const double w = f.type == Feature::Type::kShaf ? 1.0 : f.weights[k];
+      if (f.type != Feature::Type::kMax) regions_.push_back({r.r0, r.c0, r.r1 + 1, r.c1 + 1, w});
     }
+    if (f.type != Feature::Type::kMax) continue;
+    // A MAX: one 1 x 1 region per cell, those of the +1 regions first (evaluateRun relies on it).
+    for (const double sign : {1.0, -1.0})
+      for (std::size_t k = 0; k < f.regions.size(); ++k) {
+        const Rect& r = f.regions[k];
+        if (f.weights[k] != sign) continue;
+        for (int row = r.r0; row <= r.r1; ++row)
+          for (int col = r.c0; col <= r.c1; ++col)
+            regions_.push_back({row, col, row + 1, col + 1, sign});
+      }
   }
   first_region_.push_back(static_cast<int>(regions_.size()));
+  // The distinct rectangles, in order of first use, as evaluateRun's structure of arrays.
   const std::size_t nr = regions_.size();
-  region_soa_.resize(4 * nr);
+  std::map<std::array<int, 4>, int> index;
+  std::vector<std::array<int, 4>> distinct;
   region_weight_.resize(nr);
+  region_rect_.resize(nr);
   for (std::size_t k = 0; k < nr; ++k) {
-    region_soa_[k] = regions_[k].dr0;
-    region_soa_[nr + k] = regions_[k].dc0;
-    region_soa_[2 * nr + k] = regions_[k].dr1;
-    region_soa_[3 * nr + k] = regions_[k].dc1;
-    region_weight_[k] = regions_[k].weight;
+    const CompiledRegion& g = regions_[k];
+    const std::array<int, 4> key{g.dr0, g.dc0, g.dr1, g.dc1};
+    const auto it = index.emplace(key, static_cast<int>(distinct.size())).first;
+    if (it->second == static_cast<int>(distinct.size())) distinct.push_back(key);
+    region_weight_[k] = g.weight;
+    region_rect_[k] = it->second;
   }
+  const std::size_t nd = distinct.size();
+  region_soa_.resize(4 * nd);
+  for (std::size_t q = 0; q < nd; ++q)
+    for (std::size_t j = 0; j < 4; ++j) region_soa_[j * nd + q] = distinct[q][j];
 }
 
 FeatureSet FeatureSet::load(const std::string& path) {
@@ -223,12 +293,14 @@ FeatureSet FeatureSet::parse(std::istream& in, const std::string& source) {
     }
     if (window < 0) fail("'window N' must come before the first feature");
     Feature f;
-    if (key == "haf") {
-      f.type = Feature::Type::kHaf;
+    if (key == "haf" || key == "max") {
+      f.type = key == "haf" ? Feature::Type::kHaf : Feature::Type::kMax;
       double w;
       Rect r;
       while (ls >> w) {
-        if (!(ls >> r.r0 >> r.c0 >> r.r1 >> r.c1)) fail("HAF region needs 'weight r0 c0 r1 c1'");
+        if (!(ls >> r.r0 >> r.c0 >> r.r1 >> r.c1))
+          fail(key == "haf" ? "HAF region needs 'weight r0 c0 r1 c1'"
+                            : "MAX region needs 'weight r0 c0 r1 c1'");
         f.weights.push_back(w);
         f.regions.push_back(r);
       }
@@ -260,14 +332,16 @@ void FeatureSet::write(std::ostream& out) const {
       << "# haf  w r0 c0 r1 c1  w r0 c0 r1 c1 ...   (2-4 regions, value = sum_i w_i * sum(H in "
          "R_i))\n"
       << "# shaf r0 c0 r1 c1 (side a)  r0 c0 r1 c1 (centre)  r0 c0 r1 c1 (side b)\n"
+      << "# max  +-1 r0 c0 r1 c1 ...  (1-4 regions, value = highest cell of the +1 regions - "
+         "highest cell of the -1 regions)\n"
       << "# rectangles are inclusive window cells; rows along +y, cols along +x (closing axis)\n"
       << "window " << window_ << "\n";
   out << std::setprecision(std::numeric_limits<double>::max_digits10);
   for (const Feature& f : features_) {
-    out << (f.type == Feature::Type::kHaf ? "haf" : "shaf");
+    out << (f.type == Feature::Type::kHaf ? "haf" : f.type == Feature::Type::kMax ? "max" : "shaf");
     for (std::size_t k = 0; k < f.regions.size(); ++k) {
       out << "  ";
-      if (f.type == Feature::Type::kHaf) out << f.weights[k] << ' ';
+      if (f.type != Feature::Type::kShaf) out << f.weights[k] << ' ';
       out << rectText(f.regions[k]);
     }
     out << '\n';
@@ -288,7 +362,8 @@ void FeatureSet::evaluate(const AccumulatedGrid& ah, int row0, int col0, double*
   for (int i = 0; i < n; ++i) {
     const int k0 = first_region_[static_cast<std::size_t>(i)];
     const int k1 = first_region_[static_cast<std::size_t>(i) + 1];
-    if (features_[static_cast<std::size_t>(i)].type == Feature::Type::kHaf) {
+    const Feature::Type type = features_[static_cast<std::size_t>(i)].type;
+    if (type == Feature::Type::kHaf) {
       double v = 0.0;
       for (int k = k0; k < k1; ++k) {
         const CompiledRegion& g = regions_[static_cast<std::size_t>(k)];
@@ -297,6 +372,16 @@ void FeatureSet::evaluate(const AccumulatedGrid& ah, int row0, int col0, double*
         v += g.weight * s;
       }
       out[i] = v;
+    } else if (type == Feature::Type::kMax) {
+      double hi[2] = {-kInf, -kInf};
+      for (int k = k0; k < k1; ++k) {
+        const CompiledRegion& g = regions_[static_cast<std::size_t>(k)];
+        const double s = base[g.dr1 * stride + g.dc1] - base[g.dr0 * stride + g.dc1] -
+                         base[g.dr1 * stride + g.dc0] + base[g.dr0 * stride + g.dc0];
+        double& h = hi[g.weight > 0.0 ? 0 : 1];
+        h = s > h ? s : h;
+      }
+      out[i] = hi[0] - (hi[1] == -kInf ? 0.0 : hi[1]);
     } else {
       double s[3];
       for (int k = 0; k < 3; ++k) {
@@ -319,16 +404,21 @@ void FeatureSet::evaluateRun(const AccumulatedGrid& ah, int row0, int col0, int 
   if (lanes > 1 && last_start >= 0) {
     thread_local std::vector<double> tmp;
     tmp.resize(static_cast<std::size_t>(d) * 8);
-    const std::size_t nr = regions_.size();
+    const std::size_t nr = region_soa_.size() / 4;  // distinct rectangles
     const int* soa = region_soa_.data();
+    thread_local std::vector<double> sums;
+    sums.resize(nr * 8);
     const RunProgram p{soa,
                        soa + nr,
                        soa + 2 * nr,
                        soa + 3 * nr,
+                       static_cast<int>(nr),
                        region_weight_.data(),
+                       region_rect_.data(),
                        first_region_.data(),
-                       is_haf_.data(),
-                       d};
+                       type_.data(),
+                       d,
+                       sums.data()};
     const std::size_t stride = ah.stride();
     for (; j < count; j += lanes) {
       // A short last chunk is computed as a whole one that starts earlier (or reaches past

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <thread>
 
 namespace haf_grasp {
@@ -44,33 +45,49 @@ class WindowScores {
     margin_ = IndicatorGrid::Zero(grid.rows() + 1, grid.cols() + 1);
   }
 
-  /// Features of every window, then the classifier's (possibly provisional) values.
+  /// Features of every window and the classifier's (possibly provisional) values, a chunk of
+  /// windows at a time, so that the classifier reads the chunk's features from the cache the
+  /// features were just written to (a hypothesis's rows are megabytes; per chunk the values
+  /// are the same).
   void classify(const FeatureSet& features, const Classifier& classifier,
                 std::map<std::string, double>* cpu_ms) {
-    auto t0 = Clock::now();
     const std::size_t n = grid_.windows.size();
-    // Per-thread feature buffer, grown once and reused by every hypothesis.
+    // Per-thread feature buffer, grown once and reused by every hypothesis. It keeps every
+    // row when settleAround() may ask for provisional ones later, else one chunk.
     thread_local std::vector<double> buffer;
+    thread_local Eigen::VectorXd chunk_values;
+    thread_local std::vector<Eigen::Index> chunk_provisional;
     const std::size_t d = static_cast<std::size_t>(features.size());
-    if (buffer.size() < n * d) buffer.resize(n * d);
+    const std::size_t chunk = std::max<std::size_t>(16, kChunkBytes / (d * sizeof(double)));
+    keep_rows_ = classifier.mayBeProvisional();
+    const std::size_t kept = keep_rows_ ? n : std::min(n, chunk);
+    if (buffer.size() < kept * d) buffer.resize(kept * d);
     rows_ = buffer.data();
     cols_ = features.size();
     if (n == 0) return;
-    // Runs of neighbouring windows in one grid row (the grid lists them row by row).
-    for (std::size_t i = 0; i < n;) {
-      const Window& w0 = grid_.windows[i];
-      std::size_t j = i + 1;
-      while (j < n && grid_.windows[j].row0 == w0.row0 &&
-             grid_.windows[j].col0 == w0.col0 + static_cast<int>(j - i))
-        ++j;
-      features.evaluateRun(grid_.accumulated, w0.row0, w0.col0, static_cast<int>(j - i),
-                           buffer.data() + i * d);
-      i = j;
-    }
-    if (cpu_ms) (*cpu_ms)["features"] += msSince(t0);
-    t0 = Clock::now();
+    dec_.resize(static_cast<Eigen::Index>(n));
     std::vector<Eigen::Index> provisional;
-    classifier.decideProvisional(x(), dec_, &provisional);
+    double features_ms = 0, classify_ms = 0;
+    for (std::size_t c0 = 0; c0 < n; c0 += chunk) {
+      const std::size_t c1 = std::min(n, c0 + chunk);
+      double* at = keep_rows_ ? rows_ + c0 * d : rows_;
+      auto t0 = Clock::now();
+      evaluateWindows(features, c0, c1, d, at);
+      if (cpu_ms) features_ms += msSince(t0);
+      t0 = Clock::now();
+      const Eigen::Map<const FeatureMatrix> rows(at, static_cast<Eigen::Index>(c1 - c0), cols_);
+      classifier.decideProvisional(rows, chunk_values, &chunk_provisional);
+      dec_.segment(static_cast<Eigen::Index>(c0), static_cast<Eigen::Index>(c1 - c0)) =
+          chunk_values;
+      if (!keep_rows_ && !chunk_provisional.empty())
+        throw std::logic_error(
+            "GraspDetector: the classifier left rows provisional but says it never does "
+            "(Classifier::mayBeProvisional)");
+      for (Eigen::Index i : chunk_provisional)
+        provisional.push_back(static_cast<Eigen::Index>(c0) + i);
+      if (cpu_ms) classify_ms += msSince(t0);
+    }
+    const auto t0 = Clock::now();
     for (std::size_t i = 0; i < n; ++i) set(static_cast<Eigen::Index>(i));
     if (!provisional.empty()) {
       known_.assign(n, 1);
@@ -79,7 +96,10 @@ class WindowScores {
       for (std::size_t i = 0; i < n; ++i)
         window_at_[corner(static_cast<Eigen::Index>(i))] = static_cast<int>(i);
     }
-    if (cpu_ms) (*cpu_ms)["classify"] += msSince(t0);
+    if (cpu_ms) {
+      (*cpu_ms)["features"] += features_ms;
+      (*cpu_ms)["classify"] += classify_ms + msSince(t0);
+    }
   }
 
   /// Final values for the provisional windows in the kernel neighbourhood of each pick.
@@ -127,11 +147,31 @@ class WindowScores {
     margin_(r, c) = value > 0.0 ? static_cast<float>(value) : 0.0f;
   }
 
+  /// Features of windows [c0, c1) into the rows from @p out on: runs of neighbouring windows
+  /// of one grid row (the grid lists them row by row) in SIMD lanes.
+  void evaluateWindows(const FeatureSet& features, std::size_t c0, std::size_t c1, std::size_t d,
+                       double* out) const {
+    for (std::size_t i = c0; i < c1;) {
+      const Window& w0 = grid_.windows[i];
+      std::size_t j = i + 1;
+      while (j < c1 && grid_.windows[j].row0 == w0.row0 &&
+             grid_.windows[j].col0 == w0.col0 + static_cast<int>(j - i))
+        ++j;
+      features.evaluateRun(grid_.accumulated, w0.row0, w0.col0, static_cast<int>(j - i),
+                           out + (i - c0) * d);
+      i = j;
+    }
+  }
+
+  /// [bytes] of feature rows per classified chunk: well inside a 1 MB L2 cache.
+  static constexpr std::size_t kChunkBytes = 256 * 1024;
+
   const WindowGrid& grid_;
   const int half_;
   IndicatorGrid& decision_;
   IndicatorGrid indicator_, margin_;
-  const double* rows_ = nullptr;  // the per-thread feature buffer (windows x cols_)
+  double* rows_ = nullptr;  // the per-thread feature buffer (windows x cols_, or one chunk)
+  bool keep_rows_ = false;  // rows_ holds every window's row (the classifier may be provisional)
   Eigen::Index cols_ = 0;
   Eigen::VectorXd dec_;
   std::vector<unsigned char> known_;  // per window: final value (empty: all final)

@@ -192,7 +192,7 @@ void TreeClassifier::compile() {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   for (int root : model_.roots) {
     Compiled c;
-    c.first = static_cast<int>(feature_.size());
+    c.first = static_cast<int>(walk_.size());
     // Breadth first: (node of the file's tree, its depth); children get adjacent slots.
     std::vector<std::pair<int, int>> queue{{0, 0}};
     for (std::size_t q = 0; q < queue.size(); ++q) {
@@ -200,15 +200,11 @@ void TreeClassifier::compile() {
       const int me = c.first + static_cast<int>(q);
       c.depth = std::max(c.depth, queue[q].second);
       if (n.feature < 0) {
-        feature_.push_back(0);
-        threshold_.push_back(nan);  // !(x <= NaN) always: child_ + 1 = itself
-        child_.push_back(me - 1);
+        walk_.push_back({nan, 0, me - 1});  // !(x <= NaN) always: child + 1 = itself
         leaf_value_.push_back(n.value);
         continue;
       }
-      feature_.push_back(n.feature);
-      threshold_.push_back(n.threshold);
-      child_.push_back(c.first + static_cast<int>(queue.size()));
+      walk_.push_back({n.threshold, n.feature, c.first + static_cast<int>(queue.size())});
       leaf_value_.push_back(0.0);
       queue.push_back({n.left, queue[q].second + 1});
       queue.push_back({n.right, queue[q].second + 1});
@@ -223,9 +219,7 @@ void TreeClassifier::decide(const FeatureRows& raw, Eigen::VectorXd& out) const 
                                 " features, the model " + std::to_string(model_.features));
   out.setConstant(raw.rows(), model_.base);
   constexpr int kBlock = 16;
-  const double* threshold = threshold_.data();
-  const int* feature = feature_.data();
-  const int* child = child_.data();
+  const WalkNode* node = walk_.data();
   for (Eigen::Index r0 = 0; r0 < raw.rows(); r0 += kBlock) {
     const int m = static_cast<int>(std::min<Eigen::Index>(kBlock, raw.rows() - r0));
     const double* row[kBlock];
@@ -235,8 +229,8 @@ void TreeClassifier::decide(const FeatureRows& raw, Eigen::VectorXd& out) const 
       for (int k = 0; k < m; ++k) at[k] = t.first;
       for (int level = 0; level < t.depth; ++level)
         for (int k = 0; k < m; ++k) {
-          const int i = at[k];
-          at[k] = child[i] + !(row[k][feature[i]] <= threshold[i]);
+          const WalkNode& n = node[at[k]];
+          at[k] = n.child + !(row[k][n.feature] <= n.threshold);
         }
       for (int k = 0; k < m; ++k) out[r0 + k] += leaf_value_[static_cast<std::size_t>(at[k])];
     }

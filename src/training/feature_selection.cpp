@@ -169,6 +169,51 @@ FeatureSet rawHeightFeatures(int window) {
   return FeatureSet(window, std::move(out));
 }
 
+namespace {
+
+Feature maxFeature(std::vector<Rect> regions, std::vector<double> weights) {
+  Feature f;
+  f.type = Feature::Type::kMax;
+  f.regions = std::move(regions);
+  f.weights = std::move(weights);
+  return f;
+}
+
+}  // namespace
+
+FeatureSet windowShapeFeatures(int window) {
+  if (window < 8)
+    throw std::invalid_argument("windowShapeFeatures: the window must be >= 8 cells, got " +
+                                std::to_string(window));
+  const int w = window, m = window / 2, last = window - 1;
+  std::vector<Feature> out;
+  for (int c = 0; c < w; ++c)
+    for (const int half : {0, 1, 2})
+      out.push_back(maxFeature({Rect{m - 1 - half, c, m + half, c}}, {1.0}));
+  for (int c = 0; c < w; ++c) out.push_back(maxFeature({Rect{0, c, last, c}}, {1.0}));
+  for (int r = 0; r < w; ++r) {
+    out.push_back(maxFeature({Rect{r, 3, r, w - 4}}, {1.0}));
+    out.push_back(maxFeature({Rect{r, 0, r, last}}, {1.0}));
+  }
+  const Rect left{m - 2, 1, m + 1, 3}, right{m - 2, w - 4, m + 1, w - 2};
+  const Rect centre{m - 1, m - 2, m, m + 1}, band{m - 1, 3, m, w - 4};
+  for (const Rect& r : {left, right, centre, band}) out.push_back(maxFeature({r}, {1.0}));
+  out.push_back(maxFeature({left, right}, {1.0, 1.0}));
+  out.push_back(maxFeature({centre, left, right}, {1.0, -1.0, -1.0}));
+  out.push_back(maxFeature({band, left, right}, {1.0, -1.0, -1.0}));
+  out.push_back(maxFeature({centre, left}, {1.0, -1.0}));
+  out.push_back(maxFeature({centre, right}, {1.0, -1.0}));
+  for (int r = 0; r < w; ++r)
+    for (int c = 0; c < w; ++c) {
+      Feature f;
+      f.type = Feature::Type::kHaf;
+      f.regions = {Rect{r, c, r, c}, Rect{m - 1, m - 1, m, m}};
+      f.weights = {1.0, -0.25};
+      out.push_back(f);
+    }
+  return FeatureSet(window, std::move(out));
+}
+
 std::vector<int> decorrelatedOrder(const FeatureMatrix& values, int k, double max_correlation) {
   const Eigen::Index n = values.rows(), m = values.cols();
   if (n < 2) throw std::invalid_argument("decorrelatedOrder: need >= 2 rows");

@@ -61,11 +61,16 @@ FeatureSet subset(const std::vector<Feature>& cand, const std::vector<int>& idx,
   return FeatureSet(window, std::move(f));
 }
 
-/// The trees' features: @p selected followed by every cell's height.
-FeatureSet withRawHeights(const FeatureSet& selected) {
+/// The trees' features: @p selected followed by every cell's height and, with @p shape, the
+/// window-shape features.
+FeatureSet treeFeatures(const FeatureSet& selected, bool shape) {
   std::vector<Feature> f = selected.features();
   const FeatureSet raw = rawHeightFeatures(selected.window());
   f.insert(f.end(), raw.features().begin(), raw.features().end());
+  if (shape) {
+    const FeatureSet extra = windowShapeFeatures(selected.window());
+    f.insert(f.end(), extra.features().begin(), extra.features().end());
+  }
   return FeatureSet(selected.window(), std::move(f));
 }
 
@@ -267,6 +272,11 @@ PipelineParameters PipelineParameters::full() {
   // Every unanimous training window, class-weighted, not the SVM's balanced half: on the
   // 600-scene cache, 88.6 -> 89.1 % test accuracy (89.3 -> 89.5 % on a validation split).
   p.trees_all_windows = true;
+  // The window-shape features (windowShapeFeatures) after the selected ones and the raw
+  // heights: on the last 25 % of the training windows 88.8 -> 90.5 % (trained on the first
+  // 75 %), on the test split 89.4 -> 91.7 % (README). Not for the search model's trees
+  // (search_trees_shape_features): the full search's time.
+  p.trees_shape_features = true;
   // Every feature for every tree: per-tree feature subsampling (boosting.feature_fraction,
   // --tree-features) gave 88.8 / 88.9 / 89.0 / 88.6 % on the last 25 % of the training windows
   // for 100 / 70 / 50 / 30 %, and with 50 % 90.1 / 89.6 / 88.5 % on the test split for seeds
@@ -683,9 +693,10 @@ void trainSearchModel(const PipelineParameters& p, const Examples& e, const std:
     rep.search_prefilter = fitPrefilter(p, e.procedural, e.mesh_train, selected, dir, scenes);
   }
   log << "haf_train: boosting the search model's trees\n" << std::flush;
-  rep.search_trees = treesTrainAndTest("search model, trees", sp.treeData(), sp.trees.weights,
-                                       sp.test.data, withRawHeights(selected), p.boosting,
-                                       trees_dir + "/search", &sp.test_all.data);
+  rep.search_trees =
+      treesTrainAndTest("search model, trees", sp.treeData(), sp.trees.weights, sp.test.data,
+                        treeFeatures(selected, p.search_trees_shape_features), p.boosting,
+                        trees_dir + "/search", &sp.test_all.data);
   if (e.search_test_raw.data.size() == 0) return;
   const JudgedDataset t = balanced(e.search_test_raw, p.seed + 3, true);
   rep.search_test_examples = static_cast<int>(t.data.size());
@@ -712,9 +723,15 @@ void boostTrees(const PipelineParameters& p, const Splits& sp, const FeatureSet&
   const bool shipped = p.shipped == PipelineParameters::Shipped::kTrees;
   const Dataset& rows = sp.treeData();  // the three sets of trees share one set of rows
   const std::vector<double>& w = sp.trees.weights;
-  rep.trees = treesTrainAndTest(
-      shipped ? "HAF+SHAF and raw heights, trees (shipped)" : "HAF+SHAF and raw heights, trees",
-      rows, w, sp.test.data, withRawHeights(selected), p.boosting, trees_dir, &sp.test_all.data);
+  const std::string name = p.trees_shape_features ? "HAF+SHAF, raw heights and window shape, trees"
+                                                  : "HAF+SHAF and raw heights, trees";
+  rep.trees = treesTrainAndTest(shipped ? name + " (shipped)" : name, rows, w, sp.test.data,
+                                treeFeatures(selected, p.trees_shape_features), p.boosting,
+                                trees_dir, &sp.test_all.data);
+  if (p.trees_shape_features)
+    rep.trees_no_shape =
+        treesTrainAndTest("HAF+SHAF and raw heights, trees", rows, w, sp.test.data,
+                          treeFeatures(selected, false), p.boosting, "", &sp.test_all.data);
   rep.trees_haf = treesTrainAndTest("HAF+SHAF, trees", rows, w, sp.test.data, selected, p.boosting,
                                     "", &sp.test_all.data);
   rep.trees_raw =

@@ -109,7 +109,7 @@ std::string featureText(const Feature& f) {
   for (std::size_t i = 0; i < f.regions.size(); ++i) {
     const Rect& r = f.regions[i];
     if (i) s << "; ";
-    if (f.type == Feature::Type::kHaf) s << f.weights[i] << "·";
+    if (f.type != Feature::Type::kShaf) s << f.weights[i] << "·";
     s << "[" << r.r0 << "," << r.c0 << "–" << r.r1 << "," << r.c1 << "]";
   }
   return s.str();
@@ -249,8 +249,12 @@ void writeTrees(std::ostream& md, const PipelineReport& rep) {
      << (shipped ? "The detector's classifier" : "The classifier of the model folder trees/")
      << " (`model.trees`) is a sum of " << t.trees
      << " regression trees on the selected HAF+SHAF features below followed by the 196 raw "
-        "window heights ("
-     << t.features
+        "window heights"
+     << (rep.params.trees_shape_features
+             ? " and the window-shape features (highest cells of the finger, column and row "
+               "bands, their differences, the heights relative to the centre)"
+             : "")
+     << " (" << t.features
      << " features, `features.txt`), boosted on the logistic loss (Newton leaf values, "
         "histogram splits) "
      << (rep.params.trees_all_windows
@@ -344,11 +348,12 @@ void writeTable2(std::ostream& md, const PipelineReport& rep) {
        << pct(s->test.precision()) << " | " << pct(s->test.recall()) << " | " << s->support_vectors
        << " | " << pct(s->test_all.accuracy()) << " (" << rep.test_all_examples << ") |\n";
   if (rep.trees.nodes > 0)
-    for (const TreeScore* s : {&rep.trees_raw, &rep.trees_haf, &rep.trees})
-      md << "| " << s->name << " (" << s->features << ") | " << pct(s->test.accuracy()) << " | "
-         << pct(s->test.precision()) << " | " << pct(s->test.recall()) << " | – (" << s->nodes
-         << " tree nodes) | " << pct(s->test_all.accuracy()) << " (" << rep.test_all_examples
-         << ") |\n";
+    for (const TreeScore* s : {&rep.trees_raw, &rep.trees_haf, &rep.trees_no_shape, &rep.trees})
+      if (!s->name.empty())
+        md << "| " << s->name << " (" << s->features << ") | " << pct(s->test.accuracy()) << " | "
+           << pct(s->test.precision()) << " | " << pct(s->test.recall()) << " | – (" << s->nodes
+           << " tree nodes) | " << pct(s->test_all.accuracy()) << " (" << rep.test_all_examples
+           << ") |\n";
   md << "\nPaper: 64.05 % (grid heights) against 85.74 % (HAF). Both SVMs here get the same "
         "examples and the same C/gamma grid search"
      << (rep.trees.nodes > 0 ? "; the trees get every augmented row and the same boosting settings"
@@ -502,7 +507,9 @@ void writeSearchModel(std::ostream& md, const PipelineReport& rep) {
   if (rep.search_trees.nodes > 0)
     md << "\nThe search model's trees (" << rep.search_trees.trees << " trees, "
        << rep.search_trees.nodes << " nodes, " << rep.search_trees.features
-       << " features: its selection and the raw heights) are in "
+       << " features: its selection and the raw heights"
+       << (rep.params.search_trees_shape_features ? " and the window-shape features" : "")
+       << ") are in "
        << (shipsTrees(rep) ? "search/, the SVM above in svm/search/"
                            : "trees/search/, the SVM above in search/")
        << ". On the vertical test split the trees get " << pct(rep.search_trees.test.accuracy())

@@ -35,7 +35,51 @@ Feature shaf(Rect a, Rect g, Rect b) {
   return f;
 }
 
+Feature maxOf(std::vector<Rect> r, std::vector<double> w) {
+  Feature f;
+  f.type = Feature::Type::kMax;
+  f.regions = std::move(r);
+  f.weights = std::move(w);
+  return f;
+}
+
 }  // namespace
+
+TEST(Features, MaxIsTheHighestPlusCellMinusTheHighestMinusCell) {
+  // grid4: row 0 is 0 1 1 0, the centre 2 x 2 is 3, column 0 is 0.
+  FeatureSet set(4, {maxOf({{0, 0, 0, 3}}, {1.0}),  // row 0: 1
+                     maxOf({{1, 1, 2, 2}, {0, 0, 0, 3}, {3, 0, 3, 3}}, {1.0, -1.0, -1.0}),  // 3 - 1
+                     maxOf({{0, 0, 3, 0}}, {1.0}),                                          // 0
+                     maxOf({{0, 0, 0, 0}, {1, 1, 1, 1}}, {1.0, 1.0}),     // union: 3
+                     maxOf({{0, 0, 3, 0}, {1, 2, 2, 3}}, {1.0, -1.0})});  // 0 - 3
+  AccumulatedGrid ah(grid4());
+  double v[5];
+  set.evaluate(ah, 0, 0, v);
+  EXPECT_DOUBLE_EQ(v[0], 1.0);
+  EXPECT_DOUBLE_EQ(v[1], 2.0);
+  EXPECT_DOUBLE_EQ(v[2], 0.0);
+  EXPECT_DOUBLE_EQ(v[3], 3.0);
+  EXPECT_DOUBLE_EQ(v[4], -3.0);
+  // Below the table every cell is negative: the maximum stays negative (no 0 start value),
+  // and a minus region lower than the plus one gives a positive difference.
+  GridMatrix low = GridMatrix::Constant(4, 4, -0.02f);
+  low(2, 2) = -0.05f;
+  AccumulatedGrid lah(low);
+  FeatureSet below(
+      4, {maxOf({{0, 0, 1, 1}}, {1.0}), maxOf({{0, 0, 0, 0}, {2, 2, 2, 2}}, {1.0, -1.0})});
+  double b[2];
+  below.evaluate(lah, 0, 0, b);
+  EXPECT_NEAR(b[0], -0.02, 1e-7);
+  EXPECT_NEAR(b[1], 0.03, 1e-7);
+  EXPECT_THROW(FeatureSet(4, {maxOf({{0, 0, 1, 1}}, {-1.0})}), std::invalid_argument);
+  EXPECT_THROW(FeatureSet(4, {maxOf({{0, 0, 1, 1}}, {0.5})}), std::invalid_argument);
+  EXPECT_THROW(FeatureSet(4, {maxOf({}, {})}), std::invalid_argument);
+  EXPECT_THROW(FeatureSet(4, {maxOf({{0, 0, 1, 1}}, {})}), std::invalid_argument);
+  EXPECT_THROW(
+      FeatureSet(4, {maxOf({{0, 0, 0, 0}, {0, 1, 0, 1}, {0, 2, 0, 2}, {0, 3, 0, 3}, {1, 0, 1, 0}},
+                           {1.0, 1.0, 1.0, 1.0, 1.0})}),
+      std::invalid_argument);
+}
 
 TEST(Features, HafIsWeightedSumOfRegionSums) {
   // Inner 2x2 (sum 12) against the whole window (sum 16): 1*12 - 0.25*16 = 8.
@@ -86,12 +130,16 @@ TEST(Features, WindowOffsetInsideLargerGrid) {
 }
 
 TEST(Features, RunOfWindowsEqualsEachWindowBitForBit) {
-  // Random heights, the shipped model's 296 features (100 HAF + SHAF, 196 one-cell raw heights):
+  // Random heights, the shipped model's 585 features (100 HAF + SHAF, 196 one-cell raw heights,
+  // 93 MAX and 196 centre-relative heights, windowShapeFeatures):
   // evaluateRun's SIMD lanes and its scalar tail must give exactly evaluate()'s values, for runs
   // of every length 1..21 (the AVX-512 lanes are 8 wide, AVX2's 4) at several offsets, with each
   // SIMD width.
   const FeatureSet set = FeatureSet::load(std::string(HAF_SOURCE_DIR) + "/data/model/features.txt");
-  ASSERT_EQ(set.size(), 296);
+  ASSERT_EQ(set.size(), 585);
+  int maxima = 0;
+  for (const Feature& f : set.features()) maxima += f.type == Feature::Type::kMax;
+  ASSERT_EQ(maxima, 93);
   GridMatrix h(40, 45);
   unsigned state = 12345;
   for (int r = 0; r < h.rows(); ++r)
@@ -133,14 +181,16 @@ TEST(Features, RunOfWindowsEqualsEachWindowBitForBit) {
 
 TEST(FeatureFile, RoundTripsAndNamesTheBadLine) {
   FeatureSet set(14, {haf({{3, 3, 10, 10}, {0, 0, 13, 13}}, {1.0, -64.0 / 196.0}),
-                      shaf({4, 2, 9, 4}, {4, 5, 9, 7}, {4, 8, 9, 10})});
+                      shaf({4, 2, 9, 4}, {4, 5, 9, 7}, {4, 8, 9, 10}),
+                      maxOf({{6, 5, 7, 8}, {5, 1, 8, 3}, {5, 10, 8, 12}}, {1.0, -1.0, -1.0})});
   std::stringstream ss;
   set.write(ss);
   const FeatureSet back = FeatureSet::parse(ss, "mem");
-  ASSERT_EQ(back.size(), 2);
+  ASSERT_EQ(back.size(), 3);
   EXPECT_EQ(back.window(), 14);
   EXPECT_TRUE(back[0] == set[0]);
   EXPECT_TRUE(back[1] == set[1]);
+  EXPECT_TRUE(back[2] == set[2]);
 
   auto message = [](const std::string& text) {
     std::istringstream in(text);
@@ -168,6 +218,12 @@ TEST(FeatureFile, RoundTripsAndNamesTheBadLine) {
   EXPECT_THROW(FeatureSet(14, {inf_weight}), std::invalid_argument);
   EXPECT_EQ(message("haf_grasp_features 1\nwindow 14\nhaf 1 0 0 3 3 -1 0 0\n"),
             "f.txt:3: HAF region needs 'weight r0 c0 r1 c1'");
+  EXPECT_EQ(message("haf_grasp_features 1\nwindow 14\nmax 1 0 0 3 3 -1 0 0\n"),
+            "f.txt:3: MAX region needs 'weight r0 c0 r1 c1'");
+  EXPECT_EQ(message("haf_grasp_features 1\nwindow 14\nmax 2 0 0 3 3\n"),
+            "f.txt:3: MAX weights must be +1 or -1");
+  EXPECT_EQ(message("haf_grasp_features 1\nwindow 14\nmax -1 0 0 3 3\n"),
+            "f.txt:3: a MAX needs a region weighted +1");
   EXPECT_EQ(message("haf_grasp_features 1\nwindow 14\n"), "f.txt:2: no features");
   EXPECT_THROW(FeatureSet::load("/nonexistent/features.txt"), std::runtime_error);
 }

@@ -209,6 +209,37 @@ TEST(RawHeights, FeatureIsTheCellHeight) {
   for (int i = 0; i < 196; ++i) EXPECT_NEAR(v[static_cast<std::size_t>(i)], 0.001 * i, 1e-6) << i;
 }
 
+// A 3 cm object across the centre rows 6-7, cols 4-9, and a 5 cm block under the right finger
+// (row 6, col 11): the shape features by hand (centre C = rows 6-7 x cols 5-8, fingers
+// L = rows 5-8 x cols 1-3, R = rows 5-8 x cols 10-12, band B = rows 6-7 x cols 3-10).
+TEST(WindowShape, FeaturesByHand) {
+  const FeatureSet shape = windowShapeFeatures(14);
+  ASSERT_EQ(shape.size(), 4 * 14 + 2 * 14 + 9 + 196);
+  GridMatrix g = GridMatrix::Zero(14, 14);
+  g.block(6, 4, 2, 6).setConstant(0.03f);
+  g(6, 11) = 0.05f;
+  AccumulatedGrid ah(g);
+  std::vector<double> v(static_cast<std::size_t>(shape.size()));
+  shape.evaluate(ah, 0, 0, v.data());
+  auto at = [&v](int i) { return v[static_cast<std::size_t>(i)]; };
+  // Per column c: rows 6-7, 5-8, 4-9 (3 c .. 3 c + 2), then all rows (42 + c).
+  EXPECT_NEAR(at(3 * 4), 0.03, 1e-6);     // column 4, rows 6-7
+  EXPECT_NEAR(at(3 * 3 + 2), 0.0, 1e-6);  // column 3, rows 4-9
+  EXPECT_NEAR(at(3 * 11), 0.05, 1e-6);    // column 11, rows 6-7
+  EXPECT_NEAR(at(42 + 11), 0.05, 1e-6);   // column 11, all rows
+  // Per row r: cols 3-10 (56 + 2 r), all cols (57 + 2 r).
+  EXPECT_NEAR(at(56 + 2 * 6), 0.03, 1e-6);
+  EXPECT_NEAR(at(57 + 2 * 6), 0.05, 1e-6);
+  EXPECT_NEAR(at(57 + 2 * 5), 0.0, 1e-6);
+  // L, R, C, B, max(L, R), C - max(L, R), B - max(L, R), C - L, C - R.
+  const double expected[9] = {0.0, 0.05, 0.03, 0.03, 0.05, -0.02, -0.02, 0.03, -0.02};
+  for (int i = 0; i < 9; ++i) EXPECT_NEAR(at(84 + i), expected[i], 1e-6) << i;
+  // Heights relative to the mean of the centre 2 x 2 (0.03): cell (0, 0) and cell (6, 11).
+  EXPECT_NEAR(at(93), -0.03, 1e-6);
+  EXPECT_NEAR(at(93 + 6 * 14 + 11), 0.02, 1e-6);
+  EXPECT_THROW(windowShapeFeatures(7), std::invalid_argument);
+}
+
 TEST(JudgedDataset, DeterministicAndThreadIndependent) {
   JudgedDatasetParameters p;
   p.scenes = 3;

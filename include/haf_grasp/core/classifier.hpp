@@ -36,6 +36,9 @@ class Classifier {
   /// entries of `out` (sized like raw) are left as they are. Thread safe like decide().
   virtual void decideListed(const FeatureRows& raw, const std::vector<Eigen::Index>& listed,
                             Eigen::VectorXd& out) const;
+  /// Whether decideProvisional() can leave rows provisional (the search then keeps every
+  /// row's features for decideListed()). Default: false.
+  virtual bool mayBeProvisional() const { return false; }
 };
 
 /// Feature scaling with svm-scale's semantics and range-file format.
@@ -141,6 +144,7 @@ class CascadeClassifier : public Classifier {
   /// The full classifier on the rows @p listed of @p raw only.
   void decideListed(const FeatureRows& raw, const std::vector<Eigen::Index>& listed,
                     Eigen::VectorXd& out) const override;
+  bool mayBeProvisional() const override { return true; }
   const Classifier& first() const { return *first_; }
   const Classifier& full() const { return *full_; }
 

@@ -30,12 +30,15 @@ struct Rect {
 };
 
 /// One feature: HAF = weighted sum of 2-4 region sums; SHAF = symmetry value of three
-/// disjoint equal regions (side_a, center, side_b).
+/// disjoint equal regions (side_a, center, side_b); MAX = the highest cell of the regions
+/// weighted +1 minus the highest cell of those weighted -1 (none: minus 0), e.g. how far the
+/// object between the fingers stands above the cells the fingers come down on. A maximum is
+/// no sum of regions, so it is what the boosted trees cannot build from HAF or raw heights.
 struct Feature {
-  enum class Type { kHaf, kShaf };
+  enum class Type { kHaf, kShaf, kMax };
   Type type = Type::kHaf;
-  std::vector<Rect> regions;    ///< HAF: 2-4 regions; SHAF: {side_a, center, side_b}
-  std::vector<double> weights;  ///< HAF only, one per region
+  std::vector<Rect> regions;    ///< HAF: 2-4; SHAF: {side_a, center, side_b}; MAX: 1-4
+  std::vector<double> weights;  ///< HAF and MAX, one per region (MAX: +1 or -1, one +1 at least)
 
   /// @throw std::invalid_argument (message says what is wrong) if the feature is malformed
   /// for a window of size `window`.
@@ -98,11 +101,14 @@ class FeatureSet {
     double weight;
   };
   std::vector<CompiledRegion> regions_;
-  std::vector<int> first_region_;      // index into regions_ per feature, plus end sentinel
-  std::vector<unsigned char> is_haf_;  // per feature: 1 = HAF, 0 = SHAF
-  // evaluateRun's copy of regions_, as arrays: dr0 | dc0 | dr1 | dc1 (regions_.size() each).
+  std::vector<int> first_region_;    // index into regions_ per feature, plus end sentinel
+  std::vector<unsigned char> type_;  // per feature: Feature::Type as a number
+  // MAX features are compiled into one 1 x 1 region per cell (weight +1 or -1).
+  // evaluateRun's program: the distinct rectangles as arrays dr0 | dc0 | dr1 | dc1 (one entry
+  // per distinct rectangle each), and per region of regions_ its weight and distinct rectangle.
   std::vector<int> region_soa_;
   std::vector<double> region_weight_;
+  std::vector<int> region_rect_;
 };
 
 }  // namespace haf_grasp

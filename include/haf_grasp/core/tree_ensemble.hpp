@@ -73,14 +73,19 @@ class TreeClassifier : public Classifier {
   void compile();
 
   TreeEnsemble model_;
-  // The compiled trees: node i goes to child_[i] + !(row[feature_[i]] <= threshold_[i]);
-  // a leaf has threshold NaN and child_ = itself - 1, so it stays; depth_ steps reach a leaf.
+  // The compiled trees: node i goes to child + !(row[feature] <= threshold) of walk_[i]
+  // (one 16-byte record per node, so a step reads one cache line); a leaf has threshold NaN
+  // and child = itself - 1, so it stays; depth steps reach a leaf.
   struct Compiled {
     int first = 0, depth = 0;  // first node, levels
   };
+  struct WalkNode {
+    double threshold;
+    int feature, child;
+  };
   std::vector<Compiled> trees_;
-  std::vector<double> threshold_, leaf_value_;
-  std::vector<int> feature_, child_;
+  std::vector<WalkNode> walk_;
+  std::vector<double> leaf_value_;
 };
 
 }  // namespace haf_grasp

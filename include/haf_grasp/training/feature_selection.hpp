@@ -28,6 +28,20 @@ std::vector<double> fScores(const FeatureMatrix& x, const std::vector<int>& y);
 /// (a two-region HAF {cell, cell} with weights {1, 0}), row-major. Usable by the detector.
 FeatureSet rawHeightFeatures(int window);
 
+/// Window-shape features for the boosted trees, which split on one value at a time and so
+/// cannot take a maximum or a difference of cells themselves (W = @p window, centre rows and
+/// columns m-1 .. m with m = W / 2; for the 14-cell window of 1 cm cells the finger boxes are
+/// the generic gripper's fully open finger footprints):
+///  - per column, the highest cell of the rows m-1..m, m-2..m+1, m-3..m+2 and 0..W-1 (4 W);
+///  - per row, the highest cell of the columns 3..W-4 (between the fingers) and 0..W-1 (2 W);
+///  - the highest cell of the left finger box L (rows m-2..m+1, cols 1..3), of the right one R
+///    (cols W-4..W-2), of the centre C (rows m-1..m, cols m-2..m+1), of the closing band B
+///    (rows m-1..m, cols 3..W-4) and of L and R; C and B minus the highest of L and R; C - L,
+///    C - R (9);
+///  - every cell's height minus the mean of the centre 2 x 2 cells (W^2 HAFs), row-major.
+/// @throw std::invalid_argument if @p window < 8.
+FeatureSet windowShapeFeatures(int window);
+
 /// Redundancy removal on top of F-score ranking: columns of @p values are candidates in
 /// decreasing F-score; a column is kept unless its absolute correlation with an already kept
 /// one exceeds @p max_correlation (constant columns are skipped). Returns up to @p k column

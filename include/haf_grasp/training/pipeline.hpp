@@ -74,6 +74,14 @@ struct PipelineParameters {
   /// so that both classes weigh the same (allWindowRows), instead of the SVM's balanced
   /// subsample, which leaves out about half of the negatives (full(): true).
   bool trees_all_windows = false;
+  /// true: the trees' features also have the window-shape features (windowShapeFeatures:
+  /// highest cells of the finger and column bands, their differences, heights relative to the
+  /// centre), which a tree cannot build from sums of cells (full(): true).
+  bool trees_shape_features = false;
+  /// The same for the search model's trees (search/). Off in full(): the `full` search runs
+  /// the search model on 14 of every 15 of its windows, and with the shape features it took
+  /// table1_kinect's `full` search past its 400 ms (420 against 354 ms).
+  bool search_trees_shape_features = false;
   int eval_max_train = 4000;  ///< training examples of the Table 3/4 and 5.2 SVMs
   /// The detector's first stage (prefilter.svm, CascadeClassifier): fitted to the shipped
   /// model's decisions on windows of this many training scenes (0 = no prefilter), at this many
@@ -190,8 +198,10 @@ struct PipelineReport {
   SelectionSummary selection;
   ModelScore model, raw_heights, haf_only, haf_shaf_fixed;  ///< SVMs
   /// Trees: on HAF+SHAF and the raw heights (trees/ or, shipped == kTrees, the model folder), on
-  /// the HAF+SHAF features alone, on the raw heights alone; the search model's trees.
-  TreeScore trees, trees_haf, trees_raw, search_trees;
+  /// the HAF+SHAF features alone, on the raw heights alone; the search model's trees. With
+  /// trees_shape_features, `trees` also has the window-shape features and trees_no_shape is
+  /// the same trees without them (its name empty otherwise).
+  TreeScore trees, trees_haf, trees_raw, trees_no_shape, search_trees;
   Metrics search_test_trees_shipped, search_test_trees_search;  ///< held-out full-search windows
   std::vector<SubsetScore> by_scene_type;                       ///< accuracy per scene type
   std::vector<SubsetScore> by_outcome;    ///< negatives rejected, per failure outcome
