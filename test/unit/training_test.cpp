@@ -546,7 +546,8 @@ TEST(Pipeline, QuickProfileBeatsChanceAndShipsALoadableModel) {
   PipelineParameters p = PipelineParameters::quick();
   p.seed = 3;
   p.bench_rounds = 1;
-  p.trees_all_windows = true;  // full()'s trees: every unanimous window, class-weighted
+  p.trees_all_windows = true;     // full()'s trees: every unanimous window, class-weighted
+  p.trees_shape_features = true;  // and the window-shape features (not the search model's)
   std::ostringstream log;
   const PipelineReport r = runPipeline(p, out, work, "training_test", log);
   EXPECT_GE(r.candidates, 70000);
@@ -571,7 +572,10 @@ TEST(Pipeline, QuickProfileBeatsChanceAndShipsALoadableModel) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
   EXPECT_FALSE(std::filesystem::exists(out + "/model.trees"));
   EXPECT_GT(r.trees.test.accuracy(), 0.65) << log.str();
-  EXPECT_EQ(r.trees.features, p.features + 196);
+  EXPECT_EQ(r.trees.features, p.features + 196 + 289);
+  EXPECT_EQ(FeatureSet::load(out + "/trees/features.txt").size(), p.features + 196 + 289);
+  EXPECT_EQ(r.trees_no_shape.features, p.features + 196);
+  EXPECT_GT(r.trees_no_shape.nodes, 0);
   EXPECT_EQ(r.trees.trees, p.boosting.trees);
   // Every unanimous window, augmented (each at least 7 rows: itself, 3 mirror images, 2 height
   // scales, 1 truncation), not the SVM's balanced subsample.
@@ -611,6 +615,7 @@ TEST(Pipeline, QuickProfileBeatsChanceAndShipsALoadableModel) {
                         "trees/search/features.txt", "trees/search/model.trees"})
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
   EXPECT_GT(r.search_trees.nodes, 0);
+  EXPECT_EQ(r.search_trees.features, p.features + 196);
   EXPECT_EQ(r.search_test_trees_search.tp + r.search_test_trees_search.fp +
                 r.search_test_trees_search.tn + r.search_test_trees_search.fn,
             r.search_test_examples);
@@ -624,7 +629,7 @@ TEST(Pipeline, QuickProfileBeatsChanceAndShipsALoadableModel) {
   const auto cloud = loadCloud(std::string(HAF_SOURCE_DIR) + "/data/demo/synthetic_scene.pcd");
   for (const std::string& dir : {out, out + "/trees"}) {
     const GraspDetector det = GraspDetector::fromModelDir(dir, DetectorParameters::top());
-    EXPECT_EQ(det.features().size(), p.features + (dir == out ? 0 : 196)) << dir;
+    EXPECT_EQ(det.features().size(), p.features + (dir == out ? 0 : 196 + 289)) << dir;
     ASSERT_NE(det.searchFeatures(), nullptr) << dir;
     EXPECT_FALSE(det.detect(cloud).grasps.empty()) << dir;
   }
