@@ -172,11 +172,7 @@ FeatureSet rawHeightFeatures(int window) {
 namespace {
 
 Feature maxFeature(std::vector<Rect> regions, std::vector<double> weights) {
-  Feature f;
-  f.type = Feature::Type::kMax;
-  f.regions = std::move(regions);
-  f.weights = std::move(weights);
-  return f;
+  return Feature{Feature::Type::kMax, std::move(regions), std::move(weights)};
 }
 
 }  // namespace

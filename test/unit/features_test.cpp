@@ -21,11 +21,7 @@ GridMatrix grid4() {  // row 0
 }
 
 Feature haf(std::vector<Rect> r, std::vector<double> w) {
-  Feature f;
-  f.type = Feature::Type::kHaf;
-  f.regions = std::move(r);
-  f.weights = std::move(w);
-  return f;
+  return Feature{Feature::Type::kHaf, std::move(r), std::move(w)};
 }
 
 Feature shaf(Rect a, Rect g, Rect b) {
@@ -36,11 +32,7 @@ Feature shaf(Rect a, Rect g, Rect b) {
 }
 
 Feature maxOf(std::vector<Rect> r, std::vector<double> w) {
-  Feature f;
-  f.type = Feature::Type::kMax;
-  f.regions = std::move(r);
-  f.weights = std::move(w);
-  return f;
+  return Feature{Feature::Type::kMax, std::move(r), std::move(w)};
 }
 
 }  // namespace
