@@ -16,6 +16,7 @@ namespace {
 constexpr unsigned char kHafCode = static_cast<unsigned char>(Feature::Type::kHaf);
 constexpr unsigned char kMaxCode = static_cast<unsigned char>(Feature::Type::kMax);
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr long kMaxCells = 4096;  // cells one MAX feature may cover
 
 bool overlaps(const Rect& a, const Rect& b) {
   return a.r0 <= b.r1 && b.r0 <= a.r1 && a.c0 <= b.c1 && b.c0 <= a.c1;
@@ -180,6 +181,13 @@ void Feature::validate(int window) const {
       plus = plus || w > 0.0;
     }
     if (!plus) throw std::invalid_argument("a MAX needs a region weighted +1");
+    // It is evaluated cell by cell: a bound on its cost (and on what a feature file can make
+    // the detector allocate), far above the window-shape features' 40.
+    long cells = 0;
+    for (const Rect& r : regions) cells += r.cells();
+    if (cells > kMaxCells)
+      throw std::invalid_argument("a MAX may cover at most " + std::to_string(kMaxCells) +
+                                  " cells, got " + std::to_string(cells));
   } else if (type == Type::kHaf) {
     if (regions.size() < 2 || regions.size() > 4)
       throw std::invalid_argument("a HAF needs 2 to 4 regions, got " +

@@ -216,6 +216,8 @@ TEST(FeatureFile, RoundTripsAndNamesTheBadLine) {
             "f.txt:3: MAX weights must be +1 or -1");
   EXPECT_EQ(message("haf_grasp_features 1\nwindow 14\nmax -1 0 0 3 3\n"),
             "f.txt:3: a MAX needs a region weighted +1");
+  EXPECT_EQ(message("haf_grasp_features 1\nwindow 256\nmax 1 0 0 15 255 1 16 0 16 0\n"),
+            "f.txt:3: a MAX may cover at most 4096 cells, got 4097");
   EXPECT_EQ(message("haf_grasp_features 1\nwindow 14\n"), "f.txt:2: no features");
   EXPECT_THROW(FeatureSet::load("/nonexistent/features.txt"), std::runtime_error);
 }
