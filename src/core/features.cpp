@@ -92,9 +92,8 @@ __attribute__((always_inline)) inline void runLanes(const RunProgram& p, const d
         v += p.weight[k] * s;
       }
     } else if (p.type[i] == kMaxCode) {
-      // One 1 x 1 region per cell; the same comparisons as evaluate(), lane by lane (vector
-      // selects).
-      // compile() puts the +1 cells first.
+      // One 1 x 1 region per cell, the +1 cells first (compile()); the same comparisons as
+      // evaluate(), lane by lane (vector selects).
       const Lanes<L> none = Lanes<L>{} - kInf;
       Lanes<L> plus = none, minus = none;
       int k = k0;
