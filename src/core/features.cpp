@@ -365,6 +365,12 @@ void FeatureSet::save(const std::string& path) const {
 void FeatureSet::evaluate(const AccumulatedGrid& ah, int row0, int col0, double* out) const {
   const std::size_t stride = ah.stride();
   const double* base = ah.data() + static_cast<std::size_t>(row0) * stride + col0;
+  // Region k's sum: the same four-corner expression as rectLanes.
+  auto sum = [&](int k) {
+    const CompiledRegion& g = regions_[static_cast<std::size_t>(k)];
+    return base[g.dr1 * stride + g.dc1] - base[g.dr0 * stride + g.dc1] -
+           base[g.dr1 * stride + g.dc0] + base[g.dr0 * stride + g.dc0];
+  };
   const int n = size();
   for (int i = 0; i < n; ++i) {
     const int k0 = first_region_[static_cast<std::size_t>(i)];
@@ -372,31 +378,18 @@ void FeatureSet::evaluate(const AccumulatedGrid& ah, int row0, int col0, double*
     const Feature::Type type = features_[static_cast<std::size_t>(i)].type;
     if (type == Feature::Type::kHaf) {
       double v = 0.0;
-      for (int k = k0; k < k1; ++k) {
-        const CompiledRegion& g = regions_[static_cast<std::size_t>(k)];
-        const double s = base[g.dr1 * stride + g.dc1] - base[g.dr0 * stride + g.dc1] -
-                         base[g.dr1 * stride + g.dc0] + base[g.dr0 * stride + g.dc0];
-        v += g.weight * s;
-      }
+      for (int k = k0; k < k1; ++k) v += regions_[static_cast<std::size_t>(k)].weight * sum(k);
       out[i] = v;
     } else if (type == Feature::Type::kMax) {
       double hi[2] = {-kInf, -kInf};
       for (int k = k0; k < k1; ++k) {
-        const CompiledRegion& g = regions_[static_cast<std::size_t>(k)];
-        const double s = base[g.dr1 * stride + g.dc1] - base[g.dr0 * stride + g.dc1] -
-                         base[g.dr1 * stride + g.dc0] + base[g.dr0 * stride + g.dc0];
-        double& h = hi[g.weight > 0.0 ? 0 : 1];
+        const double s = sum(k);
+        double& h = hi[regions_[static_cast<std::size_t>(k)].weight > 0.0 ? 0 : 1];
         h = s > h ? s : h;
       }
       out[i] = hi[0] - (hi[1] == -kInf ? 0.0 : hi[1]);
     } else {
-      double s[3];
-      for (int k = 0; k < 3; ++k) {
-        const CompiledRegion& g = regions_[static_cast<std::size_t>(k0 + k)];
-        s[k] = base[g.dr1 * stride + g.dc1] - base[g.dr0 * stride + g.dc1] -
-               base[g.dr1 * stride + g.dc0] + base[g.dr0 * stride + g.dc0];
-      }
-      out[i] = shafValue(s[0], s[1], s[2]);
+      out[i] = shafValue(sum(k0), sum(k0 + 1), sum(k0 + 2));
     }
   }
 }

@@ -59,8 +59,8 @@ class WindowScores {
     thread_local std::vector<Eigen::Index> chunk_provisional;
     const std::size_t d = static_cast<std::size_t>(features.size());
     const std::size_t chunk = std::max<std::size_t>(16, kChunkBytes / (d * sizeof(double)));
-    keep_rows_ = classifier.mayBeProvisional();
-    const std::size_t kept = keep_rows_ ? n : std::min(n, chunk);
+    const bool keep_rows = classifier.mayBeProvisional();
+    const std::size_t kept = keep_rows ? n : std::min(n, chunk);
     if (buffer.size() < kept * d) buffer.resize(kept * d);
     rows_ = buffer.data();
     cols_ = features.size();
@@ -70,7 +70,7 @@ class WindowScores {
     double features_ms = 0, classify_ms = 0;
     for (std::size_t c0 = 0; c0 < n; c0 += chunk) {
       const std::size_t c1 = std::min(n, c0 + chunk);
-      double* at = keep_rows_ ? rows_ + c0 * d : rows_;
+      double* at = keep_rows ? rows_ + c0 * d : rows_;
       auto t0 = Clock::now();
       evaluateWindows(features, c0, c1, d, at);
       if (cpu_ms) features_ms += msSince(t0);
@@ -79,7 +79,7 @@ class WindowScores {
       classifier.decideProvisional(rows, chunk_values, &chunk_provisional);
       dec_.segment(static_cast<Eigen::Index>(c0), static_cast<Eigen::Index>(c1 - c0)) =
           chunk_values;
-      if (!keep_rows_ && !chunk_provisional.empty())
+      if (!keep_rows && !chunk_provisional.empty())
         throw std::logic_error(
             "GraspDetector: the classifier left rows provisional but says it never does "
             "(Classifier::mayBeProvisional)");
@@ -171,7 +171,6 @@ class WindowScores {
   IndicatorGrid& decision_;
   IndicatorGrid indicator_, margin_;
   double* rows_ = nullptr;  // the per-thread feature buffer (windows x cols_, or one chunk)
-  bool keep_rows_ = false;  // rows_ holds every window's row (the classifier may be provisional)
   Eigen::Index cols_ = 0;
   Eigen::VectorXd dec_;
   std::vector<unsigned char> known_;  // per window: final value (empty: all final)
